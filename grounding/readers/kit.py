@@ -1,0 +1,240 @@
+"""KIT Bimanual Actions layout: one take folder with ``3d_objects/frame_K.json`` per frame.
+
+Each frame file is a list of axis-aligned 3D boxes (metres, camera frame, y axis down), hands
+included as objects (``left hand_1``, ``right hand_1``). Objects are joined across frames by
+``instance_name``, never by list index; an object missing from a frame is NaN there, and one listed
+twice keeps its most certain box (the first on a tie; the recording's notes say how often).
+
+The takes carry no timestamps: frame K is at K / ``rate`` seconds (30 Hz for the RGB-D/ZED
+recordings, 60 Hz for the OptiTrack variant of the layout).
+
+Ground truth lives in a sibling tree: for ``<root>/<derived>/<subject>/<task>/<take>/`` it is
+``<root>/<…ground_truth…>/<subject>/<task>/<take>.json``, found automatically; it lists, per hand,
+segment boundaries (frame numbers) alternating with ``[action_id, object_id, instance_name]``.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+from typing import NoReturn
+
+import numpy as np
+
+from grounding.errors import RecordingError
+from grounding.readers.fields import get, load_json
+from grounding.recording import Entity, GroundTruth, Kind, Recording, Segment, Source, Space
+
+DEFAULT_RATE = 30.0
+
+#: Action ids of the KIT Bimanual Actions ground truth.
+ACTIONS: tuple[str, ...] = ("idle", "approach", "retreat", "lift", "place", "hold", "pour", "cut", "hammer",
+                            "saw", "stir", "screw", "drink", "wipe")
+
+#: Object ids of the ground truth (the object named in an action is its third field, ``instance_name``).
+OBJECTS: tuple[str, ...] = ("bowl", "knife", "screwdriver", "cutting board", "whisk", "hammer", "bottle", "cup",
+                            "banana", "cereals", "sponge", "wood", "saw", "hard drive", "left hand", "right hand")
+
+#: Class names the recordings spell differently from the ground truth and from English.
+CLASS_SPELLING = {"bottel": "bottle"}
+
+_FRAME = re.compile(r"frame_(\d+)\.json$")
+_BOX_KEYS = ("x0", "y0", "z0", "x1", "y1", "z1")
+
+
+def is_take(path: Path) -> bool:
+    """True for a take folder (one that holds ``3d_objects/``)."""
+    return path.is_dir() and (path / "3d_objects").is_dir()
+
+
+def find_takes(folder: Path) -> list[Path]:
+    """Every take below ``folder`` (or ``folder`` itself), in natural order of their paths."""
+    if is_take(folder):
+        return [folder]
+    takes = [p.parent for p in folder.rglob("3d_objects") if p.is_dir()]
+    return sorted(takes, key=lambda p: [int(t) if t.isdigit() else t for t in re.split(r"(\d+)", str(p))])
+
+
+def read(path: Path, *, rate: float = DEFAULT_RATE, ground_truth: Path | None = None) -> Recording:
+    """Read one take folder (or its ``3d_objects`` folder) into a :class:`Recording`.
+
+    ``ground_truth`` overrides where the per-hand action file is looked for; without it the sibling
+    ground-truth tree is searched and the recording has no ground truth if none is found.
+    """
+    take = path.parent if path.name == "3d_objects" else path
+    objects_dir = take / "3d_objects"
+    if not objects_dir.is_dir():
+        raise RecordingError(take, "has no 3d_objects/ folder (expected a KIT take folder)")
+    if not rate > 0:
+        raise RecordingError(take, f"is {rate} (expected a positive frame rate in Hz)", field="rate")
+    numbered = []
+    for file in objects_dir.iterdir():
+        match = _FRAME.match(file.name)
+        if match:
+            numbered.append((int(match.group(1)), file))
+    if not numbered:
+        raise RecordingError(objects_dir, "holds no frame_K.json files")
+    numbered.sort()
+    frames = np.array([k for k, _ in numbered], dtype=np.int64)
+    if len(set(frames.tolist())) != len(frames):
+        dup = frames[np.flatnonzero(np.diff(frames) == 0)[0]]
+        raise RecordingError(objects_dir, f"holds frame {dup} twice (e.g. frame_{dup}.json and a zero-padded name)")
+
+    # Fast path: gather every listed object, then check all of them at once with numpy. Only when a
+    # check fails is the offending object re-read field by field, to say exactly what is wrong.
+    names: dict[str, int] = {}
+    classes: dict[str, str] = {}
+    origin: list[tuple[int, int]] = []  # (frame position, index in that frame's list) per row
+    entity: list[int] = []
+    corners: list[list[float]] = []
+    certainty: list[float] = []
+    for t, (_, file) in enumerate(numbered):
+        listed = load_json(file)
+        if not isinstance(listed, list):
+            raise RecordingError(file, "is not a list of objects (expected the KIT 3d_objects layout)")
+        for i, obj in enumerate(listed):
+            try:
+                box, name, cls = obj["bounding_box"], obj["instance_name"], obj["class_name"]
+                row = [box["x0"], box["y0"], box["z0"], box["x1"], box["y1"], box["z1"]]
+                score = obj.get("certainty", 1.0)
+                index = names.setdefault(name, len(names))
+            except (KeyError, TypeError, AttributeError):
+                _check_object(obj, file, i, classes)
+            if classes.setdefault(name, cls) != cls or not isinstance(name, str) or not isinstance(cls, str):
+                _check_object(obj, file, i, classes)
+            origin.append((t, i))
+            entity.append(index)
+            corners.append(row)
+            certainty.append(score)
+    try:
+        values = np.array(corners, dtype=np.float64).reshape(-1, 2, 3)
+        scores = np.array(certainty, dtype=np.float64)
+    except (TypeError, ValueError):
+        values = scores = None
+    bad = np.ones(len(corners), dtype=bool) if values is None else (
+        ~np.isfinite(values).all(axis=(1, 2)) | (values[:, 1] < values[:, 0]).any(axis=1)
+        | ~((scores >= 0) & (scores <= 1)))
+    if bad.any():
+        for row in np.flatnonzero(bad):
+            t, i = origin[row]
+            _check_object(load_json(numbered[t][1])[i], numbered[t][1], i, classes)
+
+    n, k = len(frames), len(names)
+    pos = np.array([t for t, _ in origin], dtype=np.int64)
+    ent = np.array(entity, dtype=np.int64)
+    # A name listed twice in a frame keeps its most certain box: write rows in rising certainty
+    # (stable, so the first listing wins a tie) and let later writes overwrite earlier ones.
+    order = np.lexsort((-np.arange(len(ent)), scores))
+    boxes = np.full((k, n, 2, 3), np.nan)
+    confidence = np.zeros((k, n))
+    boxes[ent[order], pos[order]] = values[order]
+    confidence[ent[order], pos[order]] = scores[order]
+    slots = pos * max(k, 1) + ent
+    listed_twice = np.bincount(slots, minlength=n * k) > 1
+    duplicates = {name: int(listed_twice.reshape(n, k)[:, i].sum()) for name, i in names.items()}
+
+    subject, task = take.parent.parent.name, take.parent.name
+    person = subject if subject else "subject"
+    entities = [Entity(person, Kind.PERSON, "person")]
+    for name, index in names.items():
+        cls = CLASS_SPELLING.get(classes[name], classes[name])
+        is_hand = cls in ("left hand", "right hand")
+        props = {"source_class": classes[name]} if cls != classes[name] else {}
+        entities.append(Entity(name, Kind.HAND if is_hand else Kind.OBJECT, cls, parent=person if is_hand else None,
+                               boxes=boxes[index], confidence=confidence[index],
+                               properties=props))
+
+    notes = tuple(f"{name} listed more than once in {count} frame(s); kept the most certain box"
+                  for name, count in duplicates.items() if count)
+    missing = [(name, int(np.isnan(boxes[i, :, 0, 0]).sum())) for name, i in names.items()]
+    notes += tuple(f"{name} missing in {count} of {n} frames" for name, count in missing if count)
+    gap = int((np.diff(frames) > 1).sum())
+    if gap:
+        notes += (f"{gap} gap(s) in the frame numbers",)
+    source = Source(str(take), "kit", "RGB-D camera (KIT bimanual layout)", rate, notes=notes)
+    gt_file = ground_truth or find_ground_truth(take)
+    gt = None if gt_file is None else read_ground_truth(gt_file, entities)
+    rec_id = "-".join(p for p in (subject, task, take.name) if p)
+    return Recording(rec_id, frames / rate, frames, tuple(entities), Space(3, "m", "-y", "camera"), source, gt)
+
+
+def _check_object(obj: object, file: Path, i: int, classes: dict[str, str]) -> NoReturn:
+    """Check one listed object field by field; raise the :class:`RecordingError` that says what is wrong."""
+    where = f"object {i}"
+    if not isinstance(obj, dict):
+        raise RecordingError(file, "is not an object", where=where)
+    name = get(obj, "instance_name", str, file, where)
+    cls = get(obj, "class_name", str, file, where)
+    where = f"object {i} ({name})"
+    if classes.get(name, cls) != cls:
+        raise RecordingError(file, f"is {cls!r} but {name!r} was {classes[name]!r} before", where=where,
+                             field="class_name")
+    certainty = get(obj, "certainty", float, file, where, optional=True)
+    if certainty is not None and not 0 <= certainty <= 1:
+        raise RecordingError(file, f"is {certainty} (expected 0..1)", where=where, field="certainty")
+    box = get(obj, "bounding_box", dict, file, where)
+    corners = [get(box, key, float, file, where, f"bounding_box.{key}") for key in _BOX_KEYS]
+    for axis in range(3):
+        if corners[axis + 3] < corners[axis]:
+            raise RecordingError(file, f"is smaller than {_BOX_KEYS[axis]} ({corners[axis + 3]} < {corners[axis]}: "
+                                       "negative box size)", where=where, field=f"bounding_box.{_BOX_KEYS[axis + 3]}")
+    raise RecordingError(file, "cannot be read as a KIT object", where=where)
+
+
+def find_ground_truth(take: Path) -> Path | None:
+    """The ground-truth file of a take in a sibling ``*ground_truth*`` tree, or None."""
+    task, subject = take.parent, take.parent.parent
+    root = subject.parent.parent
+    if not root.is_dir():
+        return None
+    for tree in sorted(p for p in root.iterdir() if p.is_dir() and "ground_truth" in p.name):
+        candidate = tree / subject.name / task.name / f"{take.name}.json"
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def read_ground_truth(path: Path, entities: list[Entity]) -> GroundTruth:
+    """Parse a per-hand ground-truth file, joining its hands and objects to ``entities``."""
+    data = load_json(path)
+    if not isinstance(data, dict):
+        raise RecordingError(path, "is not an object with per-hand lists (expected {\"right_hand\": [...], ...})")
+    hands = {e.label.replace(" ", "_"): e.id for e in entities if e.kind is Kind.HAND}
+    known = {e.id for e in entities}
+    spelled = {_respell(e.id): e.id for e in entities}
+    segments: list[Segment] = []
+    for key, sequence in data.items():
+        if key not in hands:
+            raise RecordingError(path, f"names hand {key!r}, which the recording lacks (has {', '.join(hands)})",
+                                 field=key)
+        if not isinstance(sequence, list) or len(sequence) < 3 or len(sequence) % 2 == 0:
+            raise RecordingError(path, "is not [frame, [action, object, name], frame, ..., frame]", field=key)
+        bounds = [get(sequence, i, int, path, key, f"{key}[{i}]") for i in range(0, len(sequence), 2)]
+        if any(b >= a for a, b in zip(bounds[1:], bounds)):
+            raise RecordingError(path, f"frame boundaries {bounds} do not increase", field=key)
+        for s in range(len(bounds) - 1):
+            label = sequence[2 * s + 1]
+            where = f"{key} segment {s} (frame {bounds[s]})"
+            if not isinstance(label, list) or len(label) != 3:
+                raise RecordingError(path, f"is {label!r} (expected [action_id, object_id, instance_name])",
+                                     where=where, field="action")
+            action = get(label, 0, int, path, where, "action_id")
+            if not 0 <= action < len(ACTIONS):
+                raise RecordingError(path, f"is {action} (expected 0..{len(ACTIONS) - 1})", where=where,
+                                     field="action_id")
+            name = get(label, 2, str, path, where, "instance_name", optional=True)
+            obj = None
+            if name is not None:
+                obj = name if name in known else spelled.get(_respell(name))
+                if obj is None:
+                    raise RecordingError(path, f"names unknown entity {name!r} (recording has "
+                                               f"{', '.join(sorted(known))})", where=where, field="instance_name")
+            end = bounds[s + 1] - 1 if s + 2 < len(bounds) else bounds[s + 1]
+            segments.append(Segment(ACTIONS[action], bounds[s], end, hands[key], obj))
+    return GroundTruth(tuple(segments), (), str(path))
+
+
+def _respell(name: str) -> str:
+    for wrong, right in CLASS_SPELLING.items():
+        name = name.replace(wrong, right)
+    return name

@@ -1,0 +1,1 @@
+"""The activitykg OWL 2 ontology: Turtle sources and their publishing."""

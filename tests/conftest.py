@@ -1,0 +1,44 @@
+"""Shared fixtures: the real datasets in ../shared (or $ACTIVITYKG_SHARED).
+
+Without the shared folder the tests that need it are skipped locally, and fail under ``CI=true``:
+CI must never pass by skipping the real data.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+from grounding import datasets
+
+
+def _require(relative: Path) -> Path:
+    try:
+        return datasets.dataset(relative)
+    except datasets.SharedDataMissing as missing:
+        if os.environ.get("CI", "").lower() == "true":
+            pytest.fail(f"CI=true and the shared data are missing: {missing}")
+        pytest.skip(str(missing))
+
+
+@pytest.fixture(scope="session")
+def kit_takes_dir() -> Path:
+    """The folder of the ten KIT cooking takes (subject 2)."""
+    return _require(datasets.KIT_TAKES)
+
+
+@pytest.fixture(scope="session")
+def kit_dir() -> Path:
+    return _require(datasets.KIT)
+
+
+@pytest.fixture(scope="session")
+def ntu_dir() -> Path:
+    return _require(datasets.NTU)
+
+
+@pytest.fixture(scope="session")
+def cad120_evar_dir() -> Path:
+    return _require(datasets.CAD120_EVAR)

@@ -1,0 +1,71 @@
+"""The command line end to end: help, info on every dataset, the demo, commands not built yet."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from kg.cli import PENDING, main
+
+COMMANDS = ("demo", "ground", "query", "export", "serve", "ontology", "evaluate", "info")
+
+
+def run_cli(*args: str) -> subprocess.CompletedProcess:
+    """Run the installed console script (or ``python -m kg`` when not installed) in a subprocess."""
+    script = Path(sys.executable).parent / "activitykg"
+    command = [str(script)] if script.exists() else [sys.executable, "-m", "kg"]
+    env = {**os.environ, "COLUMNS": "200"}
+    return subprocess.run(command + list(args), capture_output=True, text=True, timeout=120, env=env)
+
+
+def test_help_lists_every_command():
+    result = run_cli("--help")
+    assert result.returncode == 0
+    for command in COMMANDS:
+        assert command in result.stdout
+
+
+def test_info_on_each_real_dataset(kit_takes_dir, ntu_dir, cad120_evar_dir):
+    for path, expected in ((kit_takes_dir / "take_0", "right hand_1"),
+                           (ntu_dir / "S001C001P001R001A006.skeleton", "person_1"),
+                           (next((cad120_evar_dir / "all").rglob("0510182019.json")), "apple_1")):
+        result = run_cli("info", str(path))
+        assert result.returncode == 0, result.stderr
+        assert expected in result.stdout and "ground truth" in result.stdout
+
+
+def test_info_with_explicit_format_and_rate(kit_takes_dir, capsys):
+    with pytest.raises(SystemExit) as exited:
+        main(["info", str(kit_takes_dir / "take_0"), "--format", "kit", "--rate", "60"])
+    assert exited.value.code == 0
+    assert "9.78 s" in capsys.readouterr().out  # 587 frames at 60 Hz
+
+
+def test_wrong_format_is_one_line_and_exit_2(ntu_dir):
+    result = run_cli("info", str(ntu_dir / "S001C001P001R001A006.skeleton"), "--format", "cad120-evar")
+    assert result.returncode == 2 and "Traceback" not in result.stderr
+    assert len(result.stderr.strip().splitlines()) == 1
+
+
+def test_demo_shows_the_scene_and_its_story():
+    result = run_cli("demo", "--route", "around", "--cup", "empty")
+    assert result.returncode == 0, result.stderr
+    for text in ("Person1", "laptop", "reach_for", "passing_over", "put_down", "recipient=Person2"):
+        assert text in result.stdout
+
+
+@pytest.mark.parametrize("command", sorted(PENDING))
+def test_commands_not_built_yet_say_so(command, capsys):
+    with pytest.raises(SystemExit) as exited:
+        main([command, "anything"])
+    assert exited.value.code == 2 and "not built yet" in capsys.readouterr().err
+
+
+def test_usage_error_exits_2(capsys):
+    with pytest.raises(SystemExit) as exited:
+        main(["info"])
+    assert exited.value.code == 2

@@ -1,0 +1,57 @@
+"""The relation catalogue: codes, converses and derived relations are consistent."""
+
+from __future__ import annotations
+
+import pytest
+
+from grounding.families import ALLEN_SYMBOLS, FAMILIES, UNKNOWN, all_relations, family, relation
+
+
+def test_names_are_unique_and_well_formed():
+    names = [r.name for r in all_relations()]
+    assert len(names) == len(set(names))
+    assert all(r.family and r.symbol and ":" not in r.symbol and r.arity in (1, 2) for r in all_relations())
+
+
+@pytest.mark.parametrize("fam", [f for f in FAMILIES if f.jepd], ids=lambda f: f.name)
+def test_converse_of_base_relations_is_an_involution(fam):
+    conv = fam.converse_codes()
+    assert sorted(conv) == list(range(len(fam.base)))
+    assert all(conv[conv[i]] == i for i in range(len(conv)))
+
+
+@pytest.mark.parametrize("fam", FAMILIES, ids=lambda f: f.name)
+def test_converses_name_relations_of_the_same_family(fam):
+    for r in fam.relations:
+        if r.converse is not None:
+            back = fam.relation(r.converse)
+            assert back.converse == r.symbol, (r.name, back.name)
+        assert set(r.members) <= set(fam.symbols), r.name
+
+
+def test_base_codes_fit_int8_and_unknown_is_no_code():
+    # The rectangle algebra's 169 products are the one family whose codes need int16.
+    assert all(len(f.base) <= 127 for f in FAMILIES if f.name != "ra") and UNKNOWN == -1
+    assert family("rcc8").code("ec") == 1 and family("rcc8").symbols[family("rcc8").code("ntppi")] == "ntppi"
+
+
+def test_allen_order_puts_converses_mirrored():
+    assert family("allen").converse_codes() == tuple(range(12, -1, -1))
+    assert ALLEN_SYMBOLS[6] == "eq"
+
+
+def test_rectangle_algebra_is_the_product_of_allen():
+    ra = family("ra")
+    assert len(ra.base) == 169 and ra.relation("b-mi").converse == "bi-m"
+
+
+def test_derived_rcc8_relations_coarsen_the_base():
+    assert relation("rcc8:c").members == ("ec", "po", "eq", "tpp", "ntpp", "tppi", "ntppi")
+    assert relation("rcc8:pp").converse == "ppi"
+
+
+def test_lookup_errors_name_what_is_known():
+    with pytest.raises(KeyError, match="known: rcc8"):
+        family("nope")
+    with pytest.raises(KeyError, match="family:symbol"):
+        relation("ec")
