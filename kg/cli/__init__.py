@@ -11,9 +11,8 @@ import sys
 import typer
 
 from grounding.errors import ActivityKGError
-from kg.cli.common import NotBuiltYet, errors
-from kg.cli.demo import demo
-from kg.cli.info import info
+from kg.cli import demo, evaluate, explain, export, ground, info, ontology, plot, query, reason, serve
+from kg.cli.common import PENDING, errors
 
 app = typer.Typer(
     name="activitykg",
@@ -22,29 +21,13 @@ app = typer.Typer(
     add_completion=False,
     pretty_exceptions_enable=False,
 )
-app.command()(info)
-app.command()(demo)
 
-#: Commands whose implementation has not landed yet, with the issue that brings each.
-PENDING = {
-    "ground": "grounding and knowledge-graph issues",
-    "query": "knowledge-graph issue",
-    "export": "publishing issue",
-    "serve": "publishing issue",
-    "ontology": "ontology issue",
-    "evaluate": "knowledge-graph issue",
-}
+#: One module per command, in the order ``--help`` lists them; each has ``register(app)``.
+COMMANDS = (info, demo, ground, query, explain, evaluate, reason, ontology, export, serve, plot)
+for _module in COMMANDS:
+    _module.register(app)
 
-
-def _pending(command: str, what: str) -> None:
-    @app.command(command, context_settings={"allow_extra_args": True, "ignore_unknown_options": True},
-                 help=f"(not built yet: {what})")
-    def placeholder() -> None:
-        raise NotBuiltYet(command, what)
-
-
-for _command, _what in PENDING.items():
-    _pending(_command, _what)
+__all__ = ["PENDING", "app", "main"]
 
 
 def main(argv: list[str] | None = None) -> None:

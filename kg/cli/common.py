@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated, Optional
 
@@ -30,9 +31,19 @@ def load_recording(path: Path, format: str | None, rate: float | None) -> Record
     return read(path, format, **options)
 
 
-class NotBuiltYet(typer.Exit):
-    """Raised by commands whose implementation has not landed: says so on stderr, exit status 2."""
+#: Commands whose implementation has not landed yet, and what will bring each.
+PENDING: dict[str, str] = {}
 
-    def __init__(self, command: str, what: str) -> None:
-        errors.print(f"activitykg {command}: not built yet ({what}).")
-        super().__init__(code=2)
+
+def pending(command: str, what: str) -> Callable[[typer.Typer], None]:
+    """The ``register`` function of a command not built yet: it says so plainly and exits 2."""
+    PENDING[command] = what
+
+    def register(app: typer.Typer) -> None:
+        @app.command(command, help=f"(not built yet: {what})",
+                     context_settings={"allow_extra_args": True, "ignore_unknown_options": True})
+        def not_built_yet() -> None:
+            errors.print(f"activitykg {command}: not built yet ({what}).")
+            raise typer.Exit(code=2)
+
+    return register

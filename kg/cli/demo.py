@@ -33,3 +33,8 @@ def demo(
         table.add_row(seg.label, f"{seg.start_frame / rate:.2f}", f"{seg.end_frame / rate:.2f}", seg.actor or "",
                       seg.object or "", roles)
     console.print(table)
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``activitykg demo`` to the CLI."""
+    app.command()(demo)

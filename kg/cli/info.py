@@ -57,3 +57,8 @@ def show(rec: Recording) -> None:
     if gt.relations:
         counts = Counter(label for track in gt.relations for label in np.unique(track.labels) if label)
         console.print("  relation labels: " + ", ".join(sorted(counts)))
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``activitykg info`` to the CLI."""
+    app.command()(info)

@@ -1,0 +1,5 @@
+"""``activitykg ontology``: publish the ontology as Turtle, RDF/XML, JSON-LD, N-Triples or HTML."""
+
+from kg.cli.common import pending
+
+register = pending("ontology", "ontology issue")

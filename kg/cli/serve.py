@@ -1,0 +1,5 @@
+"""``activitykg serve``: a SPARQL endpoint with dereferenceable IRIs."""
+
+from kg.cli.common import pending
+
+register = pending("serve", "publishing issue")
