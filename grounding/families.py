@@ -78,9 +78,16 @@ class Family:
         except ValueError:
             raise KeyError(f"{symbol!r} is not a base relation of {self.name} ({', '.join(self.symbols)})") from None
 
+    @property
+    def has_converses(self) -> bool:
+        """True when every base relation has a converse in the family (LR's point-vs-facing has none)."""
+        return all(r.converse is not None for r in self.base)
+
     def converse_codes(self) -> tuple[int, ...]:
         """``c[code]`` is the code of the converse base relation: r(a, b) = base[code] ⇔ r(b, a) = base[c[code]]."""
-        return tuple(self.code(r.converse or r.symbol) for r in self.base)
+        if not self.has_converses:
+            raise ValueError(f"{self.name} relations have no converses: compute both directions")
+        return tuple(self.code(r.converse) for r in self.base)
 
     def relation(self, symbol: str) -> Relation:
         """The relation with this symbol (base or derived)."""
@@ -90,7 +97,7 @@ class Family:
         raise KeyError(f"no relation {self.name}:{symbol}")
 
 
-def _base(family: str, arity: int, rows: list[tuple[str, str, str]]) -> tuple[Relation, ...]:
+def _base(family: str, arity: int, rows: list[tuple[str, str | None, str]]) -> tuple[Relation, ...]:
     return tuple(Relation(family, s, arity, d, converse=c) for s, c, d in rows)
 
 
@@ -174,14 +181,15 @@ FAMILIES: tuple[Family, ...] = (
         ("=", "=", "equals: the points coincide"),
         (">", "<", "after: the first point follows the second"),
     ])),
+    # A point relative to b's facing says nothing of b relative to a's facing: LR has no converses.
     Family("lr", "LR calculus: a point relative to an oriented line or a person's facing", _base("lr", 2, [
-        ("left", "left", "the point lies left of the oriented reference line (or the person's facing)"),
-        ("right", "right", "the point lies right of the oriented reference line (or the person's facing)"),
-        ("front", "front", "the point is collinear with the reference, ahead of its end (in front of the person)"),
-        ("back", "back", "the point is collinear with the reference, behind its start (behind the person)"),
-        ("on", "on", "the point is collinear with the reference and lies on it"),
+        ("left", None, "the point lies left of the oriented reference line (or the person's facing)"),
+        ("right", None, "the point lies right of the oriented reference line (or the person's facing)"),
+        ("front", None, "the point is collinear with the reference, ahead of its end (in front of the person)"),
+        ("back", None, "the point is collinear with the reference, behind its start (behind the person)"),
+        ("on", None, "the point is collinear with the reference and lies on it"),
     ]), _derived("lr", 2, [
-        ("collinear", "collinear", ("front", "back", "on"), "the point lies on the line through the reference"),
+        ("collinear", None, ("front", "back", "on"), "the point lies on the line through the reference"),
     ]), {"angle_tolerance": "degrees within which a point counts as collinear"}),
     Family("opra", "Oriented point relations (OPRA-style)", derived=_derived("opra", 2, [
         ("facing-towards", None, (), "the first oriented point faces towards the second's position"),

@@ -42,3 +42,35 @@ def ntu_dir() -> Path:
 @pytest.fixture(scope="session")
 def cad120_evar_dir() -> Path:
     return _require(datasets.CAD120_EVAR)
+
+
+@pytest.fixture(scope="session")
+def qcsp_dir() -> Path:
+    """GQR's qualitative constraint networks and calculus tables, with ``answers.tsv``."""
+    return _require(datasets.QCSP)
+
+
+@pytest.fixture(scope="session")
+def owl_time_dir() -> Path:
+    """The W3C OWL-Time ontology and its test suite (``test-suite/``)."""
+    return _require(datasets.OWL_TIME)
+
+
+@pytest.fixture(scope="session")
+def cad120_qsr_dir() -> Path:
+    """QSR_Detector's hand-made RCC/QTC ground truth on CAD-120 2D object boxes."""
+    return _require(datasets.CAD120_QSR)
+
+
+@pytest.fixture
+def cli(capsys):
+    """Run the ``activitykg`` command line in-process: ``cli("ground", path)`` → ``(exit status, stdout, stderr)``."""
+    from kg.cli import main  # noqa: PLC0415 - only the tests of commands need the CLI
+
+    def run(*args: str) -> tuple[int, str, str]:
+        with pytest.raises(SystemExit) as exited:
+            main(list(args))
+        captured = capsys.readouterr()
+        return exited.value.code, captured.out, captured.err
+
+    return run

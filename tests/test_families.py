@@ -13,7 +13,7 @@ def test_names_are_unique_and_well_formed():
     assert all(r.family and r.symbol and ":" not in r.symbol and r.arity in (1, 2) for r in all_relations())
 
 
-@pytest.mark.parametrize("fam", [f for f in FAMILIES if f.jepd], ids=lambda f: f.name)
+@pytest.mark.parametrize("fam", [f for f in FAMILIES if f.jepd and f.has_converses], ids=lambda f: f.name)
 def test_converse_of_base_relations_is_an_involution(fam):
     conv = fam.converse_codes()
     assert sorted(conv) == list(range(len(fam.base)))
@@ -55,3 +55,9 @@ def test_lookup_errors_name_what_is_known():
         family("nope")
     with pytest.raises(KeyError, match="family:symbol"):
         relation("ec")
+
+
+def test_lr_has_no_converses():
+    assert not family("lr").has_converses
+    with pytest.raises(ValueError, match="no converses"):
+        family("lr").converse_codes()

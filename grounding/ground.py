@@ -1,0 +1,390 @@
+"""Grounding: a recording and a configuration in, the fluent table of every relation out.
+
+:func:`ground` runs the whole of the paper's Section 3 over a recording:
+
+1. spatial abstraction (:func:`grounding.abstraction.abstract`): entities, body parts from
+   skeletons, their regions, positions and orientations as space-time histories;
+2. the paper's functions (:mod:`grounding.functions`): smoothed positions and velocities, sizes,
+   rotations, once per entity;
+3. one-place motion relations per entity, then every two-place relation family for the selected
+   pairs (:mod:`grounding.pairs`), in chunks of pairs so that memory stays bounded for long
+   recordings;
+4. per-frame codes into fluent intervals (:class:`grounding.fluents.FluentBuilder`).
+
+Thresholds are metres in the configuration and scaled to the recording's units. ``progress`` is
+called as ``progress(done, total)`` after each step, for a progress bar.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from grounding.abstraction import abstract, length_scale
+from grounding.config import SPATIAL_FAMILIES, GroundingConfig
+from grounding.errors import ConfigError
+from grounding.families import UNKNOWN, family
+from grounding.fluents import FluentBuilder, FluentTable, debounce
+from grounding.functions import rotation
+from grounding.geometry import box_extents, box_gap, box_sizes, horizontal_axes, norm, plane_coordinates
+from grounding.histories import Histories, PairGather
+from grounding.pairs import select_pairs
+from grounding.recording import Kind, Recording
+from grounding.relations import motion, orientation, pair_motion, qtc, transitions, vertical
+from grounding.relations.block import block
+from grounding.relations.block import combine as combine_axes
+from grounding.relations.codes import converse, holds, rcc5_from_rcc8
+from grounding.relations.qdc import qdc
+from grounding.relations.rcc import rcc8_boxes, stabilise
+from grounding.relations.size import size_relation
+from grounding.signals import local_fit
+
+Progress = Callable[[int, int], None]
+
+#: Pair-frames per chunk: bounds the memory of the pair computations (about 1 kB each at the peak).
+CHUNK_PAIR_FRAMES = 1 << 18
+
+
+def families_for(config: GroundingConfig, dims: int) -> tuple[str, ...]:
+    """The families to compute for a recording of ``dims`` dimensions: the configured ones, or the default set.
+
+    By default 2D recordings get the rectangle algebra (``ra``) and 3D ones the block algebra per
+    axis (``block-x/y/z``); ``ra`` on 3D boxes and ``block-z`` on 2D ones are configuration errors.
+    """
+    impossible = {"ra"} if dims == 3 else {"block-z"}
+    default = [f for f in SPATIAL_FAMILIES if f not in impossible and not (dims == 2 and f.startswith("block-"))]
+    bad = sorted(impossible & set(config.families))
+    if bad:
+        raise ConfigError(f"families: {', '.join(bad)} cannot be computed for a {dims}D recording "
+                          + ("(use block-x, block-y, block-z)" if dims == 3 else "(use ra, or block-x and block-y)"))
+    if config.families:
+        return tuple(f for f in SPATIAL_FAMILIES if f in config.families)
+    if config.relations:
+        named = {r.split(":")[0] for r in config.relations}
+        return tuple(f for f in SPATIAL_FAMILIES if f in named and f not in impossible)
+    return tuple(default)
+
+
+def _wanted(config: GroundingConfig, families: tuple[str, ...]) -> Callable[[str], bool]:
+    chosen = set(config.relations)
+
+    def wanted(name: str) -> bool:
+        fam = name.split(":")[0]
+        return fam in families and (not chosen or name in chosen or f"{fam}:*" in chosen)
+
+    return wanted
+
+
+@dataclass(frozen=True)
+class _Thresholds:
+    """The configuration's thresholds in the recording's units (lengths scaled, angles in radians)."""
+
+    touch: float
+    release: float
+    adjacent: float
+    far: float
+    distance_margin: float
+    speed: float
+    speed_margin: float
+    approach: float
+    approach_margin: float
+    together: float
+
+    @staticmethod
+    def of(config: GroundingConfig, scale: float) -> _Thresholds:
+        m, d, t = config.motion, config.distance, config.topology
+        return _Thresholds(t.touch_tolerance * scale, t.release_tolerance * scale, d.adjacent * scale,
+                           d.far * scale, d.hysteresis * scale, m.speed * scale, m.speed_hysteresis * scale,
+                           m.approach_speed * scale, m.approach_hysteresis * scale, m.together_speed * scale)
+
+
+@dataclass(frozen=True, eq=False)
+class _Kinematics:
+    """Per-entity functions computed once: smoothed positions, velocities, speeds, moving codes."""
+
+    position: np.ndarray  # (T, N, D)
+    velocity: np.ndarray  # (T, N, D)
+    moving: np.ndarray    # (T, N) int8, debounced
+
+
+def ground(recording: Recording, config: GroundingConfig | None = None, *, progress: Progress | None = None
+           ) -> FluentTable:
+    """The fluent table of a recording: every configured relation's intervals."""
+    config = config or GroundingConfig()
+    return ground_histories(abstract(recording, config), config, progress=progress,
+                            source=recording.source.path)
+
+
+def ground_histories(h: Histories, config: GroundingConfig, *, progress: Progress | None = None,
+                     source: str | None = None) -> FluentTable:
+    """The fluent table of space-time histories (see :func:`ground`)."""
+    families = families_for(config, h.space.dims)
+    wanted = _wanted(config, families)
+    limits = _Thresholds.of(config, length_scale(h.space, config, source))
+    pairs = select_pairs(h, config.pairs, config.within_person)
+    per_chunk = max(1, CHUNK_PAIR_FRAMES // max(h.n_frames, 1))
+    chunks = [pairs[i:i + per_chunk] for i in range(0, len(pairs), per_chunk)]
+    total = len(chunks) + 1
+    builder = FluentBuilder(h.ids, h.times, h.frames, config.fluents.min_duration, wanted=wanted,
+                            both_directions=config.fluents.both_directions, derived=config.fluents.derived)
+    kin = _kinematics(h, config, limits)
+    _entity_relations(h, config, limits, kin, builder, wanted)
+    if progress:
+        progress(1, total)
+    observer = _observer(h, config)
+    gather = PairGather({"boxes": h.boxes, "points": h.points, "forward": h.forward, "segments": h.segments,
+                         "position": kin.position, "velocity": kin.velocity})
+    for done, chunk in enumerate(chunks, start=2):
+        _pair_relations(_Chunk(h, config, limits, kin, gather, builder, wanted, families, observer,
+                               chunk[:, 0], chunk[:, 1]))
+        if progress:
+            progress(done, total)
+    return builder.table()
+
+
+def _kinematics(h: Histories, config: GroundingConfig, limits: _Thresholds) -> _Kinematics:
+    # A few entities at a time: the window sums of a long recording would otherwise need gigabytes.
+    block = max(1, CHUNK_PAIR_FRAMES * 4 // max(h.n_frames * h.space.dims, 1))
+    fits = [local_fit(h.times, h.points[:, k:k + block], config.motion.smoothing)
+            for k in range(0, h.n_entities, block)]
+    position = np.concatenate([f[0] for f in fits], axis=1)
+    velocity = np.concatenate([f[1] for f in fits], axis=1)
+    speed = norm(velocity)
+    moving = debounce(motion.moving(speed, limits.speed, limits.speed_margin), h.times, config.fluents.min_duration)
+    return _Kinematics(position, velocity, moving)
+
+
+def _entity_relations(h: Histories, config: GroundingConfig, limits: _Thresholds, kin: _Kinematics,
+                      builder: FluentBuilder, wanted: Callable[[str], bool]) -> None:
+    """The one-place motion relations of every entity."""
+    m, everyone = config.motion, np.arange(h.n_entities)
+    if not any(wanted(name) for name in _ONE_PLACE):
+        return
+    add = lambda symbol, codes, **kw: builder.relation(f"motion:{symbol}", codes, everyone, **kw)  # noqa: E731
+    add("moving", kin.moving, debounced=True)
+    add("stationary", np.where(kin.moving == UNKNOWN, kin.moving, 1 - kin.moving).astype(np.int8), debounced=True)
+    up_speed = motion.vertical_speed(kin.velocity, h.space)
+    add("moving-up", motion.above_threshold(up_speed, limits.speed, limits.speed_margin))
+    add("moving-down", motion.above_threshold(-up_speed, limits.speed, limits.speed_margin))
+    extents = box_extents(h.boxes)
+    for suffix, measure in (("", box_sizes(h.boxes)), ("-vertically", extents[..., h.space.up_axis]),
+                            ("-horizontally", np.prod(extents[..., list(horizontal_axes(h.space))], axis=-1))):
+        if wanted(f"motion:growing{suffix}") or wanted(f"motion:shrinking{suffix}"):
+            codes = debounce(motion.growth(h.times, measure, m.smoothing, m.growth_rate, m.growth_hysteresis),
+                             h.times, config.fluents.min_duration)
+            for symbol, value in ((f"growing{suffix}", 2), (f"shrinking{suffix}", 0)):
+                add(symbol, np.where(codes == UNKNOWN, codes, codes == value).astype(np.int8), debounced=True)
+    if wanted("motion:curved"):
+        add("curved", motion.curved(h.times, kin.velocity, kin.moving, m.smoothing, np.radians(m.turning_rate)))
+    if wanted("motion:cyclic"):
+        add("cyclic", motion.cyclic(h.times, kin.position, kin.moving, m.cyclic_window, m.cyclic_ratio,
+                                    limits.speed * m.cyclic_window))
+    if any(wanted(f"motion:rotating-{s}") for s in ("left", "right", "up", "down", "clockwise", "counter-clockwise")):
+        spin = rotation(h, m.smoothing)
+        for symbol, codes in motion.rotations(h.times, h.forward, h.side, spin, h.space, m.smoothing,
+                                              np.radians(m.rotation_rate), np.radians(m.rotation_hysteresis)).items():
+            add(symbol, codes)
+
+
+def _observer(h: Histories, config: GroundingConfig) -> np.ndarray | None:
+    """``(T, D)`` where passing in front / behind is seen from, or None (2D images have no depth)."""
+    choice = config.orientation.observer
+    if h.space.dims == 2:
+        return None
+    if choice == "camera" or (choice == "auto" and h.space.frame in ("camera", "image")):
+        return np.zeros((h.n_frames, h.space.dims))
+    if choice == "auto":
+        people = [i for i, k in enumerate(h.kinds) if k is Kind.PERSON and not np.isnan(h.points[:, i]).all()]
+        return h.points[:, people[0]] if people else None
+    try:
+        return h.points[:, h.index(choice)]
+    except KeyError as missing:
+        raise ConfigError(f"orientation.observer: {missing.args[0]}") from None
+
+
+@dataclass(eq=False)
+class _Chunk:
+    """One chunk of pairs ``i[p] – j[p]`` and what its relation families share, computed once."""
+
+    h: Histories
+    config: GroundingConfig
+    limits: _Thresholds
+    kin: _Kinematics
+    gather: PairGather
+    builder: FluentBuilder
+    wanted: Callable[[str], bool]
+    families: tuple[str, ...]
+    observer: np.ndarray | None
+    i: np.ndarray
+    j: np.ndarray
+    rcc8: np.ndarray | None = None  # (T, P) debounced RCC-8 codes, once topology has run
+
+    def wants(self, *names: str) -> bool:
+        return any(self.wanted(n) for n in names)
+
+    def steady(self, codes: np.ndarray) -> np.ndarray:
+        return debounce(codes, self.h.times, self.config.fluents.min_duration)
+
+    def boxes(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.gather("boxes", self.i), self.gather("boxes", self.j)
+
+    def motion(self) -> tuple[np.ndarray, ...]:
+        """Positions and velocities of both sides: ``(pa, va, pb, vb)``."""
+        g, i, j = self.gather, self.i, self.j
+        return g("position", i), g("velocity", i), g("position", j), g("velocity", j)
+
+
+def _topology(c: _Chunk, a: np.ndarray, b: np.ndarray, gap: np.ndarray) -> None:
+    """RCC-8 (and RCC-5 by coarsening) of the boxes, contact debounced first."""
+    if not c.wants(*_names("rcc8"), *_names("rcc5"), "motion:attached", "motion:merging", "motion:splitting",
+                   "motion:moving-into", "motion:moving-out-of"):
+        return
+    limits = c.limits
+    c.rcc8 = stabilise(rcc8_boxes(a, b, limits.touch, limits.release, gap=gap), c.h.times,
+                       c.config.fluents.min_duration)
+    c.builder.family(family("rcc8"), c.rcc8, c.i, c.j, debounced=True)
+    if "rcc5" in c.families:
+        c.builder.family(family("rcc5"), rcc5_from_rcc8(c.rcc8), c.i, c.j, debounced=True)
+
+
+def _block_algebra(c: _Chunk, a: np.ndarray, b: np.ndarray, gap: np.ndarray) -> None:
+    """Allen per axis (block algebra) and, in 2D, their product (rectangle algebra)."""
+    axes = [name for name in ("block-x", "block-y", "block-z")[:c.h.space.dims] if name in c.families]
+    if not axes and "ra" not in c.families:
+        return
+    # Each axis debounced on its own: a product of flickering axes would flicker more.
+    allen_axes = [c.steady(codes) for codes in np.moveaxis(block(a, b, c.limits.touch), -1, 0)]
+    for name in axes:
+        c.builder.family(family(name), allen_axes["xyz".index(name[-1])], c.i, c.j, debounced=True)
+    if "ra" in c.families:
+        c.builder.family(family("ra"), combine_axes(allen_axes[0], allen_axes[1]), c.i, c.j, debounced=True)
+
+
+def _distance_and_size(c: _Chunk, a: np.ndarray, b: np.ndarray, gap: np.ndarray) -> None:
+    """QDC from the gap between the regions; qualitative size from their volumes (areas)."""
+    limits, size = c.limits, c.config.size
+    if "qdc" in c.families:
+        c.builder.family(family("qdc"), qdc(gap, limits.adjacent, limits.far, limits.distance_margin), c.i, c.j)
+    if "size" in c.families:
+        c.builder.family(family("size"), size_relation(box_sizes(a), box_sizes(b), size.tolerance, size.hysteresis),
+                         c.i, c.j)
+
+
+def _orientation(c: _Chunk, a: np.ndarray, b: np.ndarray, gap: np.ndarray) -> None:
+    """LR of each side's position relative to the other's oriented line or facing; OPRA of facings."""
+    if "lr" in c.families:
+        for subject, reference in ((c.i, c.j), (c.j, c.i)):
+            c.builder.family(family("lr"), _lr(c, subject, reference), subject, reference, converse=False)
+    if "opra" in c.families:
+        _opra(c)
+
+
+def _vertical(c: _Chunk, a: np.ndarray, b: np.ndarray, gap: np.ndarray) -> None:
+    """Above / below and over / under along the recording's up axis, both ways."""
+    if "vertical" not in c.families:
+        return
+    limits, space = c.limits, c.h.space
+    for upper, lower, ua, la in ((c.i, c.j, a, b), (c.j, c.i, b, a)):
+        above = c.steady(vertical.above(ua, la, space, limits.touch, limits.release))
+        c.builder.relation("vertical:above", above, upper, lower, converse="vertical:below", debounced=True)
+        c.builder.relation("vertical:over", vertical.over(above, ua, la, space, limits.touch), upper, lower,
+                           converse="vertical:under")
+
+
+def _relative_motion(c: _Chunk, a: np.ndarray, b: np.ndarray, gap: np.ndarray) -> None:
+    """QTC_B and the motion relations of pairs: approaching, stable, parallel, together, attached, passing."""
+    i, j, limits, md = c.i, c.j, c.limits, c.config.motion
+    if not ("qtcb" in c.families or c.wants(*(n for n in _names("motion") if n not in _ONE_PLACE))):
+        return
+    pa, va, pb, vb = c.motion()
+    if "qtcb" in c.families or c.wants("motion:approaching", "motion:receding"):
+        k, l = (c.steady(x) for x in qtc.components(pa, va, pb, vb, limits.approach, limits.approach_margin))
+        c.builder.family(family("qtcb"), qtc.combine(k, l), i, j, debounced=True)
+        for symbol, value in (("approaching", 0), ("receding", 2)):
+            for subject, other, component in ((i, j, k), (j, i, l)):
+                flags = np.where(component == UNKNOWN, component, component == value).astype(np.int8)
+                c.builder.relation(f"motion:{symbol}", flags, subject, other, debounced=True)
+    if c.wanted("motion:stable"):
+        c.builder.relation("motion:stable", qtc.stable(pa, va, pb, vb, limits.approach, limits.approach_margin), i,
+                           j, converse="motion:stable")
+    ma, mb = c.kin.moving[:, i], c.kin.moving[:, j]
+    if c.wanted("motion:parallel"):
+        c.builder.relation("motion:parallel", pair_motion.parallel(va, vb, ma, mb, np.radians(md.parallel_angle)),
+                           i, j, converse="motion:parallel")
+    if c.wants("motion:moving-together", "motion:attached"):
+        together = c.steady(pair_motion.moving_together(va, vb, ma, mb, limits.together))
+        c.builder.relation("motion:moving-together", together, i, j, converse="motion:moving-together",
+                           debounced=True)
+        if c.rcc8 is not None:
+            c.builder.relation("motion:attached", pair_motion.attached(together, holds(c.rcc8, "rcc8", "c")), i, j,
+                               converse="motion:attached")
+    if c.observer is not None and c.wants("motion:passing-in-front", "motion:passing-behind"):
+        ra, rb = pair_motion.lateral_radius(a, c.h.space), pair_motion.lateral_radius(b, c.h.space)
+        for s, o, ps, po, vs, vo, rs, ro in ((i, j, pa, pb, va, vb, ra, rb), (j, i, pb, pa, vb, va, rb, ra)):
+            front, behind = pair_motion.passing(c.observer, ps, vs, rs, po, vo, ro, limits.speed)
+            c.builder.relation("motion:passing-in-front", front, s, o)
+            c.builder.relation("motion:passing-behind", behind, s, o)
+
+
+def _transitions(c: _Chunk, a: np.ndarray, b: np.ndarray, gap: np.ndarray) -> None:
+    """Merging / splitting and moving into / out of, read off the debounced RCC-8 codes."""
+    if c.rcc8 is None:
+        return
+    i, j = c.i, c.j
+    if c.wants("motion:merging", "motion:splitting"):
+        merging, splitting = transitions.merging_splitting(c.rcc8, c.h.times, c.config.motion.event_window)
+        c.builder.relation("motion:merging", merging, i, j, converse="motion:merging", debounced=True)
+        c.builder.relation("motion:splitting", splitting, i, j, converse="motion:splitting", debounced=True)
+    if c.wants("motion:moving-into", "motion:moving-out-of"):
+        for s, o, codes in ((i, j, c.rcc8), (j, i, converse(c.rcc8, "rcc8"))):
+            into, out_of = transitions.moving_into_out_of(codes)
+            c.builder.relation("motion:moving-into", into, s, o, debounced=True)
+            c.builder.relation("motion:moving-out-of", out_of, s, o, debounced=True)
+
+
+#: The pair steps, in order (topology first: attached and the transitions read its codes).
+_PAIR_STEPS = (_topology, _block_algebra, _distance_and_size, _orientation, _vertical, _relative_motion, _transitions)
+
+_ONE_PLACE = frozenset(r.name for r in family("motion").derived if r.arity == 1)
+
+
+def _pair_relations(c: _Chunk) -> None:
+    """Every two-place relation family for one chunk of pairs."""
+    a, b = c.boxes()
+    gap = box_gap(a, b)
+    for step in _PAIR_STEPS:
+        step(c, a, b, gap)
+
+
+def _names(fam: str) -> list[str]:
+    return [r.name for r in family(fam).relations]
+
+
+def _lr(c: _Chunk, subject: np.ndarray, reference: np.ndarray) -> np.ndarray:
+    """LR codes of the subjects' positions relative to the references' oriented lines (limbs) or facings."""
+    gather, space = c.gather, c.h.space
+    segment = gather("segments", reference)
+    is_line = ~np.isnan(segment[..., 0, 0])
+    start = np.where(is_line[..., None], segment[..., 0, :], gather("points", reference))
+    vector = segment[..., 1, :] - segment[..., 0, :]
+    direction = np.where(is_line[..., None], vector, gather("forward", reference))
+    length = np.where(is_line, np.hypot(*plane_coordinates(vector, space)), 0.0)
+    return orientation.lr(gather("points", subject), start, direction, length, space,
+                          c.config.orientation.angle_tolerance, c.limits.touch)
+
+
+def _opra(c: _Chunk) -> None:
+    """Facing towards / away each way; same and opposite direction (symmetric)."""
+    m, space, g, i, j = c.config.orientation.granularity, c.h.space, c.gather, c.i, c.j
+    fa, fb, pa, pb = g("forward", i), g("forward", j), g("points", i), g("points", j)
+    for s, o, ps, fs, po in ((i, j, pa, fa, pb), (j, i, pb, fb, pa)):
+        angle = orientation.bearing(ps, fs, po, space)
+        c.builder.relation("opra:facing-towards", orientation.facing_towards(angle, m), s, o)
+        c.builder.relation("opra:facing-away", orientation.facing_away(angle, m), s, o)
+    difference = orientation.heading_difference(fa, fb, space)
+    c.builder.relation("opra:same-direction", orientation.same_direction(difference, m), i, j,
+                       converse="opra:same-direction")
+    c.builder.relation("opra:opposite-direction", orientation.opposite_direction(difference, m), i, j,
+                       converse="opra:opposite-direction")

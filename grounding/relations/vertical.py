@@ -1,0 +1,42 @@
+"""Vertical order from the block algebra on the up axis: above / below, over / under.
+
+``a`` is *above* ``b`` when a's bottom is at least as high as b's top (within the touch tolerance:
+a cup standing on a table is above it); *over* when it is above and their footprints overlap
+(the cup carried over the laptop). "Up" is the recording's ``Space.up`` — y down in KIT and
+CAD-120, y up in NTU, z up in the generated scenes. The catalogue relations are one-directional
+booleans: above(a, b) ⇔ below(b, a), over(a, b) ⇔ under(b, a).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from grounding.families import UNKNOWN
+from grounding.geometry import box_separation, heights, horizontal_axes
+from grounding.recording import Space
+from grounding.signals import hysteresis
+
+
+def above(a: np.ndarray, b: np.ndarray, space: Space, tolerance: float = 0.0, release: float | None = None
+          ) -> np.ndarray:
+    """``(T, ...)`` int8 1 where box ``a`` ``(..., 2, D)`` is above box ``b``; ``release``: hysteresis along time."""
+    a_bottom, _ = heights(a, space)
+    _, b_top = heights(b, space)
+    clearance = a_bottom - b_top
+    if release is None:
+        code = (clearance >= -tolerance).astype(np.int8)
+    else:
+        code = hysteresis(clearance, -release, -tolerance)
+    return np.where(np.isnan(clearance), np.int8(UNKNOWN), code).astype(np.int8)
+
+
+def footprints_overlap(a: np.ndarray, b: np.ndarray, space: Space, tolerance: float = 0.0) -> np.ndarray:
+    """``(...)`` bool: the boxes' footprints (the image's width in 2D) overlap by more than ``tolerance``."""
+    separation = box_separation(a, b)[..., list(horizontal_axes(space))]
+    return (separation < -tolerance).all(axis=-1)
+
+
+def over(above_codes: np.ndarray, a: np.ndarray, b: np.ndarray, space: Space, tolerance: float = 0.0) -> np.ndarray:
+    """``(...)`` int8 1 where a is above b (``above_codes``) and their footprints overlap."""
+    both = (above_codes == 1) & footprints_overlap(a, b, space, tolerance)
+    return np.where(above_codes == UNKNOWN, np.int8(UNKNOWN), both).astype(np.int8)

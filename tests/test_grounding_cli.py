@@ -1,0 +1,75 @@
+"""``activitykg ground`` end to end: fluent tables written and read back, summaries, one-line errors."""
+
+from __future__ import annotations
+
+import pytest
+
+from grounding.config import GroundingConfig, load
+from grounding.fluents import FluentTable
+from grounding.readers import native
+from grounding.scenes import pass_the_cup
+
+
+@pytest.fixture(scope="module")
+def scene_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("scene") / "scene.json"
+    native.write(pass_the_cup(0), path)
+    return path
+
+
+@pytest.mark.parametrize("suffix", [".csv", ".parquet"])
+def test_fluents_out_writes_a_table_that_reads_back(cli, scene_file, tmp_path, suffix):
+    out = tmp_path / f"fluents{suffix}"
+    code, stdout, _ = cli("ground", str(scene_file), "--fluents-out", str(out), "--families", "rcc8,motion")
+    assert code == 0 and str(out) in stdout
+    table = FluentTable.read(out)
+    assert {n.split(":")[0] for n in table.relation_names} == {"rcc8", "motion"}
+    assert table.holds_in("rcc8:c", "Person1.right_hand", "cup").shape == (1, 2)
+
+
+def test_without_fluents_out_a_summary_per_relation(cli, scene_file):
+    code, stdout, _ = cli("ground", str(scene_file), "--pairs", "hand-object", "--families", "rcc8")
+    assert code == 0 and "rcc8:ec" in stdout and "fluent intervals" in stdout and "motion:" not in stdout
+
+
+def test_kit_take_folder(cli, kit_takes_dir, tmp_path):
+    out = tmp_path / "take.csv"
+    code, _, _ = cli("ground", str(kit_takes_dir / "take_3"), "--fluents-out", str(out))
+    assert code == 0
+    header, *rows = out.read_text().splitlines()
+    assert header == "relation,subject,object,start_frame,end_frame,start_time,end_time"
+    assert any(r.startswith("rcc8:c,right hand_1,whisk_1,") for r in rows)
+    assert any(r.startswith("motion:moving,whisk_1,,") for r in rows)  # one-place: empty object
+
+
+def test_show_config_prints_loadable_toml(cli, tmp_path):
+    code, stdout, _ = cli("ground", "anything", "--show-config", "--families", "rcc8")
+    assert code == 0
+    path = tmp_path / "g.toml"
+    path.write_text(stdout)
+    assert load(path) == GroundingConfig(families=("rcc8",))
+
+
+def test_config_file_is_used(cli, scene_file, tmp_path):
+    path = tmp_path / "g.toml"
+    path.write_text('relations = ["qdc:adjacent"]\npairs = [["hand", "object"]]\n')
+    code, stdout, _ = cli("ground", str(scene_file), "--config", str(path))
+    assert code == 0 and "qdc:adjacent" in stdout and "qdc:far" not in stdout
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (("--fluents-out", "x.txt"), "--fluents-out: x.txt has suffix '.txt' (expected .csv or .parquet)"),
+    (("--families", "rcc9"), "--families: unknown family 'rcc9'"),
+    (("--pairs", "hand"), "--pairs: 'hand' is not A-B"),
+    (("--config", "/nonexistent.toml"), "/nonexistent.toml: does not exist"),
+])
+def test_bad_options_are_one_line_and_exit_2(cli, scene_file, args, message):
+    code, _, stderr = cli("ground", str(scene_file), *args)
+    assert code == 2 and message in stderr and len(stderr.strip().splitlines()) == 1
+
+
+def test_bad_recording_is_one_line_and_exit_2(cli, tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text("{}")
+    code, _, stderr = cli("ground", str(bad))
+    assert code == 2 and "bad.json" in stderr and len(stderr.strip().splitlines()) == 1
