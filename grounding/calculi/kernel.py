@@ -1,0 +1,220 @@
+"""The compiled core of reasoning: path consistency with a work queue, and backtracking search.
+
+Why numba: path consistency revises one arc at a time, and each revision decides which arcs come
+next, so the work is sequential per arc. Vectorising the inner loop over the third node with numpy
+(measured on this machine, A(n, d, l) networks) costs 30–50 µs of call overhead per arc: RCC-8
+n=50, d=9 took 17 ms and Allen n=200, d=9 took 100–115 ms, against the 20 ms and 40–80 ms of the
+target (20× GQR). Compiled, the same loop runs at tens of nanoseconds per triple. ``cache=True``
+keeps the compiled code on disk, so only a process that finds no cache pays the compile time.
+
+Layout shared by all functions here (``n`` nodes, relations as ``uint16`` bitsets, see
+:class:`~grounding.calculi.algebra.KernelTables`):
+
+* ``m``: ``(n, n)`` relation matrix, ``m[b, a] == converse[m[a, b]]`` always; the diagonal is
+  not read (constraints of a node with itself are the caller's business).
+* ``queue``: ``(n * (n - 1) // 2, 2)`` int32 ring buffer of arcs ``(a, b)``, ``a < b``; ``queued``:
+  ``(n, n)`` bool, True while ``(a, b)`` is in it. Both are empty between calls.
+* ``log``: ``(capacity, 4)`` int32 rows ``(a, b, old relation of (a, b), c)``: ``(a, b)`` was
+  narrowed through node ``c`` (``m[a, b] &= m[a, c] ∘ m[c, b]``), or ``c = -1`` when search
+  assigned it. It lets search undo and explanations replay the derivation.
+"""
+
+from __future__ import annotations
+
+import numba
+import numpy as np
+
+#: Outcomes of :func:`search`.
+FOUND, INCONSISTENT, UNFINISHED = 0, 1, 2
+#: Phases of a resumable search (``state[0]``).
+_CHOOSE, _TRY = 0, 1
+
+
+@numba.njit(cache=True, inline="always")
+def compose(table: np.ndarray, width: int, r: int, s: int) -> int:
+    """``r ∘ s`` through the chunked lookup table ``(chunks, chunks, 2**width, 2**width)``."""
+    chunks = table.shape[0]
+    if chunks == 1:
+        return int(table[0, 0, r, s])
+    mask = (1 << width) - 1
+    out = 0
+    for p in range(chunks):
+        rp = (r >> (p * width)) & mask
+        if rp == 0:
+            continue
+        for q in range(chunks):
+            sq = (s >> (q * width)) & mask
+            if sq != 0:
+                out |= int(table[p, q, rp, sq])
+    return out
+
+
+@numba.njit(cache=True, inline="always")
+def _log(log, log_len, a, b, old, via):
+    """Append ``(a, b, old, via)`` to the log; returns the new length."""
+    if log_len >= log.shape[0]:  # cannot happen while every entry removes a base relation; guards memory
+        raise IndexError("reasoning log full: a logged change removed no base relation")
+    log[log_len, 0] = a
+    log[log_len, 1] = b
+    log[log_len, 2] = old
+    log[log_len, 3] = via
+    return log_len + 1
+
+
+@numba.njit(cache=True, inline="always")
+def _narrow(m, converse, queue, queued, tail, count, log, log_len, logging, a, b, new, via):
+    """Set ``m[a, b] = new`` (and its converse), log it, enqueue the arc; returns ``(tail, count, log_len)``."""
+    if logging:
+        log_len = _log(log, log_len, a, b, m[a, b], via)
+    m[a, b] = new
+    m[b, a] = converse[new]
+    lo, hi = (a, b) if a < b else (b, a)
+    if not queued[lo, hi]:
+        queued[lo, hi] = True
+        queue[tail, 0] = lo
+        queue[tail, 1] = hi
+        tail = (tail + 1) % queue.shape[0]
+        count += 1
+    return tail, count, log_len
+
+
+@numba.njit(cache=True)
+def close(m: np.ndarray, converse: np.ndarray, table: np.ndarray, width: int, universal: int,
+          start: np.ndarray, queue: np.ndarray, queued: np.ndarray, log: np.ndarray, log_len: int,
+          logging: bool) -> tuple[bool, int, int, int, int]:
+    """Algebraic closure of ``m`` in place, revising from the arcs ``start`` ``(s, 2)`` (``a < b``).
+
+    Each arc taken from the queue narrows, for every third node ``k``, the two arcs it composes
+    into; an arc that narrows is queued again. Stops at a fixpoint or at the first empty relation.
+    Returns ``(closed, log_len, a, b, c)``: on failure ``(a, b)`` would become empty through ``c``
+    (left unchanged in ``m``), or ``c = -1`` when a start arc is empty already; otherwise
+    ``a = b = c = -1``.
+    """
+    n = m.shape[0]
+    cap = queue.shape[0]
+    tail = 0
+    count = 0
+    for s in range(start.shape[0]):
+        a, b = start[s, 0], start[s, 1]
+        if m[a, b] == 0:
+            for t in range(count):  # leave the queue empty for the next call
+                queued[queue[t, 0], queue[t, 1]] = False
+            return False, log_len, a, b, -1
+        if not queued[a, b]:
+            queued[a, b] = True
+            queue[tail, 0] = a
+            queue[tail, 1] = b
+            tail = (tail + 1) % cap
+            count += 1
+    head = (tail - count) % cap
+    fail_a, fail_b, fail_c = -1, -1, -1
+    while count > 0 and fail_a < 0:
+        i, j = queue[head, 0], queue[head, 1]
+        head = (head + 1) % cap
+        count -= 1
+        queued[i, j] = False
+        rij = int(m[i, j])  # constant while (i, j) is revised from: only arcs with k change
+        # The two revisions are written out: through a shared per-k helper the loop ran 4-10x slower.
+        for k in range(n):
+            if k == i or k == j:
+                continue
+            rjk = int(m[j, k])
+            if rjk != universal:  # r ∘ universal is universal: nothing to learn
+                rik = int(m[i, k])
+                new = rik & compose(table, width, rij, rjk)
+                if new != rik:
+                    if new == 0:
+                        fail_a, fail_b, fail_c = i, k, j
+                        break
+                    tail, count, log_len = _narrow(m, converse, queue, queued, tail, count, log, log_len,
+                                                   logging, i, k, new, j)
+            rki = int(m[k, i])
+            if rki != universal:
+                rkj = int(m[k, j])
+                new = rkj & compose(table, width, rki, rij)
+                if new != rkj:
+                    if new == 0:
+                        fail_a, fail_b, fail_c = k, j, i
+                        break
+                    tail, count, log_len = _narrow(m, converse, queue, queued, tail, count, log, log_len,
+                                                   logging, k, j, new, i)
+    while count > 0:  # leave the queue empty for the next call
+        queued[queue[head, 0], queue[head, 1]] = False
+        head = (head + 1) % cap
+        count -= 1
+    return fail_a < 0, log_len, fail_a, fail_b, fail_c
+
+
+@numba.njit(cache=True)
+def _undo(m: np.ndarray, converse: np.ndarray, log: np.ndarray, log_len: int, position: int) -> int:
+    """Restore the relations logged after ``position``, newest first; returns the new log length."""
+    for t in range(log_len - 1, position - 1, -1):
+        a, b, old = log[t, 0], log[t, 1], log[t, 2]
+        m[a, b] = old
+        m[b, a] = converse[old]
+    return position
+
+
+@numba.njit(cache=True)
+def search(m: np.ndarray, converse: np.ndarray, table: np.ndarray, width: int, universal: int,
+           popcount: np.ndarray, queue: np.ndarray, queued: np.ndarray, log: np.ndarray,
+           stack: np.ndarray, state: np.ndarray, budget: int) -> int:
+    """Backtracking over base relations with closure after each choice, resumable; ``m`` must be closed.
+
+    Chooses the arc with the fewest (but more than one) base relations, tries each of its base
+    relations in code order, and closes from it; undoes through ``log`` on failure. ``stack``:
+    ``(n * (n - 1) // 2, 4)`` int64 frames ``(a, b, base relations still to try, log length)``;
+    ``state``: int64 ``[phase, depth, log length, nodes tried]``, zeros to begin. Stops after
+    ``budget`` choices with :data:`UNFINISHED` (call again to go on), or returns :data:`FOUND`
+    (``m`` is then an atomic closed network, a scenario) or :data:`INCONSISTENT`.
+    """
+    n = m.shape[0]
+    arc = np.empty((1, 2), dtype=np.int32)
+    phase, depth, log_len, nodes = state[0], state[1], state[2], state[3]
+    steps = 0
+    outcome = UNFINISHED
+    while steps < budget:
+        if phase == _CHOOSE:
+            best, best_a, best_b = 255, -1, -1
+            for a in range(n):
+                for b in range(a + 1, n):
+                    size = popcount[m[a, b]]
+                    if 1 < size < best:
+                        best, best_a, best_b = size, a, b
+                if best == 2:
+                    break
+            if best_a < 0:
+                outcome = FOUND
+                break
+            stack[depth, 0] = best_a
+            stack[depth, 1] = best_b
+            stack[depth, 2] = m[best_a, best_b]
+            stack[depth, 3] = log_len
+            depth += 1
+            phase = _TRY
+        else:
+            f = depth - 1
+            log_len = _undo(m, converse, log, log_len, stack[f, 3])
+            left = stack[f, 2]
+            if left == 0:
+                depth -= 1
+                if depth == 0:
+                    outcome = INCONSISTENT
+                    break
+                continue
+            choice = left & -left
+            stack[f, 2] = left ^ choice
+            a, b = stack[f, 0], stack[f, 1]
+            log_len = _log(log, log_len, a, b, m[a, b], -1)
+            m[a, b] = choice
+            m[b, a] = converse[choice]
+            arc[0, 0] = a
+            arc[0, 1] = b
+            closed, log_len, _, _, _ = close(m, converse, table, width, universal, arc, queue, queued, log,
+                                             log_len, True)
+            nodes += 1
+            steps += 1
+            if closed:
+                phase = _CHOOSE
+    state[0], state[1], state[2], state[3] = phase, depth, log_len, nodes
+    return outcome
