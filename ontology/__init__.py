@@ -1,1 +1,67 @@
-"""The activitykg OWL 2 ontology: Turtle sources and their publishing."""
+"""The activitykg OWL 2 ontology: Turtle sources in modules that import each other, and their loading.
+
+The modules (``<name>.ttl`` beside this file, each an ``owl:Ontology`` ``<ONTOLOGY>/<name>``) are the
+source of truth; ``activitykg.ttl`` is the ontology ``<ONTOLOGY>`` itself, importing all of them.
+:func:`load` reads them as they are; :func:`merged` is the one-document form that is published
+(one ontology header, no imports between the project's own modules). ``README.md`` beside this file
+describes the modules and the patterns recording data follows.
+"""
+
+from __future__ import annotations
+
+from importlib.metadata import version
+from pathlib import Path
+
+from rdflib import Graph, URIRef
+from rdflib.namespace import OWL
+
+from ontology.namespaces import ONTOLOGY, module_iri
+
+__all__ = ["CREATED", "CREATOR", "LICENSE", "MODULES", "ONTOLOGY", "SOURCES", "VERSION", "load", "merged",
+           "ontology_iri", "source_file"]
+
+#: Folder of the Turtle sources.
+SOURCES = Path(__file__).resolve().parent
+#: The modules, each importing only modules before it; ``activitykg`` is the whole ontology.
+MODULES: tuple[str, ...] = ("external", "core", "body", "fluents", "spatial", "motion", "temporal", "interactions",
+                            "activitykg")
+#: The release the sources describe (``owl:versionInfo``): the package's version.
+VERSION = version("activitykg")
+CREATOR = "activitykg developers"
+LICENSE = "https://spdx.org/licenses/MIT"
+CREATED = "2026-12-14"
+
+
+def source_file(module: str) -> Path:
+    """The Turtle file of a module."""
+    if module not in MODULES:
+        raise KeyError(f"no ontology module {module!r} (modules: {', '.join(MODULES)})")
+    return SOURCES / f"{module}.ttl"
+
+
+def ontology_iri(module: str) -> URIRef:
+    """The ``owl:Ontology`` IRI of a module (the whole ontology for ``activitykg``)."""
+    return ONTOLOGY if module == "activitykg" else module_iri(module)
+
+
+def load(modules: tuple[str, ...] = MODULES) -> Graph:
+    """The given modules (all by default) parsed into one rdflib graph, headers and imports included."""
+    graph = Graph()
+    for module in modules:
+        graph.parse(source_file(module), format="turtle")
+    return graph
+
+
+def merged() -> Graph:
+    """The whole ontology as one document: the ontology header of ``<ONTOLOGY>`` and every axiom.
+
+    The modules' own ``owl:Ontology`` statements and the imports between them are dropped (their
+    content is all here), so that Protégé, owlready2 or KnowRob load one file without looking up
+    module IRIs; ``dcterms:hasPart`` still names the modules.
+    """
+    graph = load()
+    for module in MODULES:
+        if module != "activitykg":
+            graph.remove((module_iri(module), None, None))
+    graph.remove((ONTOLOGY, OWL.imports, None))
+    return graph

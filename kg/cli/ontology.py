@@ -1,5 +1,34 @@
 """``activitykg ontology``: publish the ontology as Turtle, RDF/XML, JSON-LD, N-Triples or HTML."""
 
-from kg.cli.common import pending
+from __future__ import annotations
 
-register = pending("ontology", "ontology issue")
+import sys
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from ontology import VERSION
+from ontology.publish import FORMATS, PublishError, publish, serialise
+
+
+def ontology(
+    format: Annotated[str, typer.Option("--format", "-f", help=f"One of {', '.join(FORMATS)} (owl is RDF/XML).")] = "ttl",
+    out: Annotated[Optional[Path], typer.Option("--out", "-o", help="File to write (a folder for html); "
+                                                 "standard output when omitted.")] = None,
+) -> None:
+    """Write the whole ontology (all modules in one document), or its HTML documentation."""
+    if format not in FORMATS:
+        raise PublishError(f"--format {format!r}: expected one of {', '.join(FORMATS)}")
+    if out is None:
+        if format == "html":
+            raise PublishError("--format html writes a folder: give it with --out DIR")
+        sys.stdout.buffer.write(serialise(format))
+        return
+    written = publish(format, out)
+    typer.echo(f"wrote {written} (activitykg ontology {VERSION}, {format})", err=True)
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``activitykg ontology`` to the CLI."""
+    app.command()(ontology)
