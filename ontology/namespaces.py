@@ -28,7 +28,7 @@ from grounding.skeletons import JOINT_MODELS
 __all__ = [
     "AKG", "DCTERMS", "DEFAULT_BASE", "DUL", "GEO", "ONTOLOGY", "OWL", "PROV", "RDF", "RDFS", "SKOS", "SOMA",
     "SOSA", "SSN", "TIME", "VANN", "XSD", "RecordingIRIs", "UnknownTerm", "calculus_term", "fluent_group",
-    "joint_term", "module_iri", "relation_name", "relation_term", "version_iri",
+    "inferred_graph", "joint_term", "module_iri", "relation_name", "relation_term", "version_iri",
 ]
 
 #: The ontology's IRI; its modules are ``<ONTOLOGY>/<module>``, its terms ``<ONTOLOGY>#<name>``.
@@ -452,6 +452,11 @@ def _segment(name: str) -> str:
     return quote(str(name), safe="")
 
 
+def inferred_graph(graph: str) -> URIRef:
+    """The inferred graph of a recording graph: ``<graph>/inferred`` (dropped and recomputed on its own)."""
+    return URIRef(f"{graph}/inferred")
+
+
 class RecordingIRIs:
     """The IRIs of one recording's data: ``<base>recording/<id>`` and what lies below it.
 
@@ -470,6 +475,11 @@ class RecordingIRIs:
     def graph(self) -> URIRef:
         """The named graph of the recording (the same IRI as the recording individual)."""
         return self.recording
+
+    @property
+    def inferred(self) -> URIRef:
+        """The named graph of what a reasoner inferred from the recording graph: ``…/inferred``."""
+        return inferred_graph(self.recording)
 
     def entity(self, entity_id: str) -> URIRef:
         """A tracked entity: ``…/entity/<id>``."""

@@ -1,0 +1,98 @@
+"""From a recording to its knowledge graph: ground, populate, derive interactions, classify.
+
+:func:`build` does all of it for one recording in a private in-memory store and returns the
+N-Triples of the recording's two graphs (``<base>recording/<id>`` and its ``…/inferred`` graph),
+so that a worker process can build and the parent only loads: the on-disk store is opened by one
+process. :func:`load_into` replaces the graphs in the target store atomically.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from grounding import config as grounding_config
+from grounding.abstraction import abstract
+from grounding.config import GroundingConfig
+from grounding.ground import ground_histories
+from grounding.recording import Recording
+from kg import reasoner, rules
+from kg.populate import populate
+from kg.store import GraphData, GraphStore
+from ontology.namespaces import DEFAULT_BASE, RecordingIRIs
+
+#: What the knowledge graph holds by default: the relations the interaction rules and the named
+#: queries use, between the pairs that matter for manipulation (``activitykg ground --fluents-out``
+#: writes every family; ``--config`` chooses for the graph too).
+KG_GROUNDING = grounding_config.from_mapping({
+    "families": ["rcc8", "qdc", "vertical", "motion", "opra", "lr"],
+    "pairs": [["hand", "object"], ["object", "object"], ["hand", "hand"], ["person", "person"],
+              ["person", "object"]],
+}, source="kg.pipeline.KG_GROUNDING")
+
+Progress = Callable[[str], None]
+
+
+@dataclass(frozen=True)
+class Settings:
+    """How a recording becomes a knowledge graph: grounding configuration, data base IRI, reasoner."""
+
+    grounding: GroundingConfig = KG_GROUNDING
+    base: str = DEFAULT_BASE
+    reasoner: str = reasoner.DEFAULT
+
+
+@dataclass
+class Built:
+    """The graphs of one recording, and what it took to make them."""
+
+    recording: str
+    graph: str
+    graphs: list[GraphData]
+    entities: int = 0
+    fluents: int = 0
+    interactions: dict[str, int] = field(default_factory=dict)
+    inferred: int = 0
+    seconds: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def triples(self) -> int:
+        """Triples of all its graphs."""
+        return sum(g.triples for g in self.graphs)
+
+
+def build(recording: Recording, settings: Settings = Settings(), *, progress: Progress | None = None) -> Built:
+    """Ground, populate, run the interaction rules and the reasoner for one recording."""
+    clock: dict[str, float] = {}
+    step = time.perf_counter()
+
+    def lap(name: str) -> None:
+        nonlocal step
+        now = time.perf_counter()
+        clock[name] = now - step
+        step = now
+        if progress:
+            progress(name)
+
+    iris = RecordingIRIs(recording.id, settings.base)
+    histories = abstract(recording, settings.grounding)
+    fluents = ground_histories(histories, settings.grounding, source=recording.source.path)
+    lap("ground")
+    data = populate(recording, fluents, histories, iris)
+    lap("populate")
+    work = GraphStore(None)
+    graph = str(iris.graph)
+    work.replace_graphs([GraphData(graph, data)])
+    derived = rules.run(work, graph)
+    lap("rules")
+    inferred = reasoner.infer(work, graph, settings.reasoner)
+    lap("reasoner")
+    graphs = [GraphData(graph, work.dump(graph)), inferred]
+    return Built(recording.id, graph, graphs, len(set(fluents.entity_names)), len(fluents), derived.per_rule,
+                 inferred.triples, clock)
+
+
+def load_into(store: GraphStore, built: Built) -> None:
+    """Replace the recording's graphs in ``store`` (all or nothing)."""
+    store.replace_graphs(built.graphs)

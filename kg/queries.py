@@ -1,0 +1,112 @@
+"""The SPARQL library: named queries (``queries/*.rq``) and interaction rules (``queries/rules/*.rq``).
+
+Every file starts with a comment header of ``# key: value`` lines::
+
+    # name: interactions
+    # description: Interactions of the recordings in time order, with task, agent and patient.
+    # param: recording — IRI of a recording graph (optional)
+    # order: 30            (rules only: rules run in ascending order)
+
+The text is shipped in the wheel as ``kg/queries/``; in a source checkout it is the top-level
+``queries/`` folder.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from grounding.errors import ActivityKGError
+
+_HEADER = re.compile(r"^#\s*([a-z]+)\s*:\s*(.*?)\s*$")
+
+
+class QueryError(ActivityKGError):
+    """A named query is unknown, or a query file or its header is malformed."""
+
+
+@dataclass(frozen=True)
+class NamedQuery:
+    """A SPARQL text with the metadata of its header."""
+
+    name: str
+    description: str
+    text: str
+    path: Path | None = None
+    params: dict[str, str] = field(default_factory=dict)
+    order: int = 0
+
+    @property
+    def is_update(self) -> bool:
+        """True for SPARQL updates (rules), false for queries."""
+        body = re.sub(r"#[^\n]*", "", self.text)
+        body = re.sub(r"PREFIX\s+\S*\s*<[^>]*>|BASE\s+<[^>]*>", "", body, flags=re.IGNORECASE)
+        return re.match(r"\s*(INSERT|DELETE|WITH|LOAD|CLEAR|DROP|CREATE|ADD|MOVE|COPY)\b", body,
+                        re.IGNORECASE) is not None
+
+
+def queries_dir() -> Path:
+    """The folder of the SPARQL library: inside the installed package, or the source checkout's."""
+    here = Path(__file__).resolve().parent
+    for candidate in (here / "queries", here.parent / "queries"):
+        if candidate.is_dir():
+            return candidate
+    raise QueryError(f"the SPARQL library is missing (looked in {here / 'queries'} and {here.parent / 'queries'})")
+
+
+def parse(text: str, *, path: Path | None = None, default_name: str = "query") -> NamedQuery:
+    """Read the header of a SPARQL text."""
+    meta: dict[str, str] = {}
+    params: dict[str, str] = {}
+    for number, line in enumerate(text.splitlines(), start=1):
+        if not line.startswith("#"):
+            break
+        match = _HEADER.match(line)
+        if not match:
+            continue
+        key, value = match.groups()
+        if key == "param":
+            name, _, meaning = value.partition("—")
+            params[name.strip()] = meaning.strip()
+        else:
+            meta[key] = value
+    order = meta.get("order", "0")
+    if not order.lstrip("-").isdigit():
+        raise QueryError(f"{path or default_name}: header 'order' is {order!r} (expected an integer)")
+    return NamedQuery(meta.get("name", default_name), meta.get("description", ""), text, path, params, int(order))
+
+
+def load(path: Path) -> NamedQuery:
+    """Read one ``.rq`` file."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as err:
+        raise QueryError(f"{path}: cannot be read ({err})") from None
+    return parse(text, path=path, default_name=path.stem)
+
+
+def library() -> dict[str, NamedQuery]:
+    """The named queries by name, in file-name order."""
+    return {q.name: q for q in (load(p) for p in sorted(queries_dir().glob("*.rq")))}
+
+
+def rules() -> list[NamedQuery]:
+    """The interaction rules in the order they run (their ``order`` header, then file name)."""
+    found = [load(p) for p in sorted((queries_dir() / "rules").glob("*.rq"))]
+    return sorted(found, key=lambda q: (q.order, q.name))
+
+
+def resolve(name_or_file: str, stdin_text: str | None = None) -> NamedQuery:
+    """A named query, a ``.rq`` file, or (``-``) the text read from stdin."""
+    if name_or_file == "-":
+        return parse(stdin_text or "", default_name="stdin")
+    path = Path(name_or_file)
+    if path.suffix == ".rq" or path.is_file():
+        if not path.is_file():
+            raise QueryError(f"{path}: no such query file")
+        return load(path)
+    known = library()
+    if name_or_file not in known:
+        raise QueryError(f"no named query {name_or_file!r} (known: {', '.join(known) or 'none'})")
+    return known[name_or_file]
