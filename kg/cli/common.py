@@ -11,6 +11,7 @@ from rich.console import Console
 
 from grounding.readers import FORMATS, read
 from grounding.recording import Recording
+from kg.store import GraphStore, StoreError
 
 console = Console()
 errors = Console(stderr=True)
@@ -23,6 +24,22 @@ RateOption = Annotated[
     Optional[float],
     typer.Option("--rate", help="Frame rate in Hz for formats without timestamps (kit: 30, OptiTrack takes: 60)."),
 ]
+
+
+#: Where the CLI keeps its knowledge graph unless told otherwise.
+DEFAULT_STORE = Path("activitykg-store")
+
+StoreOption = Annotated[
+    Path,
+    typer.Option("--store", help="The knowledge-graph store (an Oxigraph folder; created when missing)."),
+]
+
+
+def open_store(path: Path, *, read_only: bool = False) -> GraphStore:
+    """The store at ``path``; reading a store that does not exist is an error naming the path."""
+    if read_only and not path.exists():
+        raise StoreError(f"no store at {path} (build one with `activitykg ground RECORDING --store {path}`)")
+    return GraphStore(path, read_only=read_only)
 
 
 def load_recording(path: Path, format: str | None, rate: float | None) -> Recording:
