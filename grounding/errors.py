@@ -7,6 +7,7 @@ CLI can print a single actionable line and exit with status 2.
 
 from __future__ import annotations
 
+import functools
 from os import PathLike
 
 
@@ -35,6 +36,10 @@ class RecordingError(ActivityKGError, ValueError):
         self.problem = problem
         parts = [p for p in (self.path, where, field) if p]
         super().__init__(": ".join([*parts, problem]))
+
+    def __reduce__(self) -> tuple:
+        # Worker processes send errors back pickled; rebuild from the parts, not from the message.
+        return functools.partial(type(self), where=self.where, field=self.field), (self.path, self.problem)
 
 
 class ConfigError(ActivityKGError, ValueError):

@@ -8,19 +8,28 @@ process. :func:`load_into` replaces the graphs in the target store atomically.
 
 from __future__ import annotations
 
+import multiprocessing
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
+from pathlib import Path
+
+import ontology
 
 from grounding import config as grounding_config
 from grounding.abstraction import abstract
 from grounding.config import GroundingConfig
+from grounding.errors import ActivityKGError
+from grounding.fluents import FluentTable
 from grounding.ground import ground_histories
+from grounding.readers import read
 from grounding.recording import Recording
 from kg import reasoner, rules
 from kg.populate import populate
 from kg.store import GraphData, GraphStore
-from ontology.namespaces import DEFAULT_BASE, RecordingIRIs
+from ontology.namespaces import DEFAULT_BASE, ONTOLOGY, OWL, RecordingIRIs
+from ontology.publish import serialise
 
 #: What the knowledge graph holds by default: the relations the interaction rules and the named
 #: queries use, between the pairs that matter for manipulation (``activitykg ground --fluents-out``
@@ -50,6 +59,7 @@ class Built:
     recording: str
     graph: str
     graphs: list[GraphData]
+    fluent_table: FluentTable | None = None
     entities: int = 0
     fluents: int = 0
     interactions: dict[str, int] = field(default_factory=dict)
@@ -89,10 +99,46 @@ def build(recording: Recording, settings: Settings = Settings(), *, progress: Pr
     inferred = reasoner.infer(work, graph, settings.reasoner)
     lap("reasoner")
     graphs = [GraphData(graph, work.dump(graph)), inferred]
-    return Built(recording.id, graph, graphs, len(set(fluents.entity_names)), len(fluents), derived.per_rule,
-                 inferred.triples, clock)
+    return Built(recording.id, graph, graphs, fluents, len(set(fluents.entity_names)), len(fluents),
+                 derived.per_rule, inferred.triples, clock)
 
 
 def load_into(store: GraphStore, built: Built) -> None:
-    """Replace the recording's graphs in ``store`` (all or nothing)."""
+    """Replace the recording's graphs in ``store`` (all or nothing); add the ontology graph if it is missing."""
+    install_ontology(store)
     store.replace_graphs(built.graphs)
+
+
+def install_ontology(store: GraphStore) -> bool:
+    """Put the ontology in its own named graph unless this version is there already; True if it loaded it."""
+    graph = str(ONTOLOGY)
+    current = store.query(f"ASK {{ GRAPH <{graph}> {{ <{graph}> <{OWL.versionInfo}> \"{ontology.VERSION}\" }} }}")
+    if current:
+        return False
+    store.replace_graphs([GraphData(graph, serialise("nt"))])
+    return True
+
+
+def build_file(path: Path, format: str | None, options: dict[str, object], settings: Settings) -> Built:
+    """Read one recording file and :func:`build` it (the unit of work of a worker process)."""
+    return build(read(path, format, **options), settings)
+
+
+def build_all(paths: list[Path], format: str | None, options: dict[str, object], settings: Settings, *,
+              workers: int) -> Iterator[tuple[Path, Built | ActivityKGError]]:
+    """Build many recordings in ``workers`` processes; yield each result (or its error) as it is done."""
+    if workers <= 1 or len(paths) <= 1:
+        for path in paths:
+            try:
+                yield path, build_file(path, format, options, settings)
+            except ActivityKGError as err:
+                yield path, err
+        return
+    context = multiprocessing.get_context("spawn")  # a fresh interpreter per worker: no forked JVM or locks
+    with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
+        futures = {pool.submit(build_file, path, format, options, settings): path for path in paths}
+        for future in as_completed(futures):
+            try:
+                yield futures[future], future.result()
+            except ActivityKGError as err:
+                yield futures[future], err

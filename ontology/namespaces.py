@@ -27,8 +27,8 @@ from grounding.skeletons import JOINT_MODELS
 
 __all__ = [
     "AKG", "DCTERMS", "DEFAULT_BASE", "DUL", "GEO", "ONTOLOGY", "OWL", "PROV", "RDF", "RDFS", "SKOS", "SOMA",
-    "SOSA", "SSN", "TIME", "VANN", "XSD", "RecordingIRIs", "UnknownTerm", "calculus_term", "fluent_group",
-    "inferred_graph", "joint_term", "module_iri", "relation_name", "relation_term", "version_iri",
+    "SD", "SOSA", "SSN", "TIME", "VANN", "XSD", "DUL_ONTOLOGY", "SOMA_HOME_ONTOLOGY", "SOMA_ONTOLOGY", "RecordingIRIs", "UnknownTerm", "calculus_term", "fluent_group",
+    "checked_base", "inferred_graph", "joint_term", "module_iri", "relation_name", "relation_term", "version_iri",
 ]
 
 #: The ontology's IRI; its modules are ``<ONTOLOGY>/<module>``, its terms ``<ONTOLOGY>#<name>``.
@@ -343,6 +343,41 @@ class DUL(DefinedNamespace):
     includesObject: URIRef
     includesEvent: URIRef
     includesAction: URIRef
+    includesAgent: URIRef
+    involvesAgent: URIRef
+    hasConstituent: URIRef
+
+
+#: The ontology documents of SOMA and DUL as KnowRob and openEASE import them (the IRIs the files in
+#: ``../shared/ontologies/soma`` declare; DUL's document IRI differs from its terms' namespace).
+SOMA_ONTOLOGY = URIRef("http://www.ease-crc.org/ont/SOMA.owl")
+DUL_ONTOLOGY = URIRef("http://www.ease-crc.org/ont/DUL.owl")
+SOMA_HOME_ONTOLOGY = URIRef("http://www.ease-crc.org/ont/SOMA-HOME.owl")
+
+
+class SD(DefinedNamespace):
+    """The SPARQL 1.1 Service Description terms a SPARQL endpoint describes itself with."""
+
+    _NS = Namespace("http://www.w3.org/ns/sparql-service-description#")
+    _fail = True
+
+    Service: URIRef
+    Dataset: URIRef
+    Graph: URIRef
+    NamedGraph: URIRef
+    endpoint: URIRef
+    supportedLanguage: URIRef
+    SPARQL11Query: URIRef
+    SPARQL11Update: URIRef
+    resultFormat: URIRef
+    feature: URIRef
+    UnionDefaultGraph: URIRef
+    BasicFederatedQuery: URIRef
+    defaultDataset: URIRef
+    defaultGraph: URIRef
+    namedGraph: URIRef
+    name: URIRef
+    graph: URIRef
 
 
 def _family_relation(name: str) -> Relation:
@@ -439,7 +474,8 @@ def task_class(label: str) -> URIRef:
 
 # -- IRIs of recording data -----------------------------------------------------------------------------
 
-def _checked_base(base: str) -> str:
+def checked_base(base: str) -> str:
+    """``base`` if it can be the base of recording data (absolute, ending in ``/``); :class:`ConfigError` otherwise."""
     parts = urlsplit(base)
     if not (parts.scheme and parts.netloc) or not base.endswith("/") or parts.query or parts.fragment:
         raise ConfigError(f"base IRI {base!r} must be an absolute http(s) IRI ending in '/' "
@@ -468,7 +504,7 @@ class RecordingIRIs:
     def __init__(self, recording_id: str, base: str = DEFAULT_BASE) -> None:
         if not recording_id:
             raise ConfigError("recording id is empty (it names the recording's graph)")
-        self.base = _checked_base(base)
+        self.base = checked_base(base)
         self.recording = URIRef(f"{self.base}recording/{_segment(recording_id)}")
 
     @property

@@ -203,3 +203,12 @@ def test_missing_path(tmp_path):
     with pytest.raises(RecordingError, match="does not exist"):
         read(tmp_path / "nothing.skeleton")
     shutil.rmtree(tmp_path)
+
+
+def test_errors_cross_process_boundaries_intact():
+    """Worker processes return errors pickled: the rebuilt error says the same."""
+    import pickle
+
+    error = RecordingError("take_3/frame_1.json", "is not valid JSON", where="line 1", field="bounding_box")
+    back = pickle.loads(pickle.dumps(error))
+    assert type(back) is RecordingError and str(back) == str(error) and back.field == "bounding_box"

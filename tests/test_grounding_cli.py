@@ -4,10 +4,11 @@ from __future__ import annotations
 
 import pytest
 
-from grounding.config import GroundingConfig, load
+from grounding.config import GroundingConfig, load, replace
 from grounding.fluents import FluentTable
 from grounding.readers import native
 from grounding.scenes import pass_the_cup
+from kg.pipeline import KG_GROUNDING
 
 
 @pytest.fixture(scope="module")
@@ -27,8 +28,9 @@ def test_fluents_out_writes_a_table_that_reads_back(cli, scene_file, tmp_path, s
     assert table.holds_in("rcc8:c", "Person1.right_hand", "cup").shape == (1, 2)
 
 
-def test_without_fluents_out_a_summary_per_relation(cli, scene_file):
-    code, stdout, _ = cli("ground", str(scene_file), "--pairs", "hand-object", "--families", "rcc8")
+def test_into_the_store_a_summary_per_relation(cli, scene_file, tmp_path):
+    code, stdout, _ = cli("ground", str(scene_file), "--pairs", "hand-object", "--families", "rcc8",
+                          "--store", str(tmp_path / "kg"))
     assert code == 0 and "rcc8:ec" in stdout and "fluent intervals" in stdout and "motion:" not in stdout
 
 
@@ -42,18 +44,22 @@ def test_kit_take_folder(cli, kit_takes_dir, tmp_path):
     assert any(r.startswith("motion:moving,whisk_1,,") for r in rows)  # one-place: empty object
 
 
-def test_show_config_prints_loadable_toml(cli, tmp_path):
-    code, stdout, _ = cli("ground", "anything", "--show-config", "--families", "rcc8")
+@pytest.mark.parametrize("fluents_only", [True, False])
+def test_show_config_prints_loadable_toml(cli, tmp_path, fluents_only):
+    """Fluent tables start from every family; the knowledge graph from what it holds by default."""
+    only = ["--fluents-out", str(tmp_path / "f.csv")] if fluents_only else []
+    code, stdout, _ = cli("ground", "anything", "--show-config", "--families", "rcc8", *only)
     assert code == 0
     path = tmp_path / "g.toml"
     path.write_text(stdout)
-    assert load(path) == GroundingConfig(families=("rcc8",))
+    start = GroundingConfig() if fluents_only else KG_GROUNDING
+    assert load(path) == replace(start, families=("rcc8",))
 
 
 def test_config_file_is_used(cli, scene_file, tmp_path):
     path = tmp_path / "g.toml"
     path.write_text('relations = ["qdc:adjacent"]\npairs = [["hand", "object"]]\n')
-    code, stdout, _ = cli("ground", str(scene_file), "--config", str(path))
+    code, stdout, _ = cli("ground", str(scene_file), "--config", str(path), "--store", str(tmp_path / "kg"))
     assert code == 0 and "qdc:adjacent" in stdout and "qdc:far" not in stdout
 
 
@@ -63,13 +69,13 @@ def test_config_file_is_used(cli, scene_file, tmp_path):
     (("--pairs", "hand"), "--pairs: 'hand' is not A-B"),
     (("--config", "/nonexistent.toml"), "/nonexistent.toml: does not exist"),
 ])
-def test_bad_options_are_one_line_and_exit_2(cli, scene_file, args, message):
-    code, _, stderr = cli("ground", str(scene_file), *args)
+def test_bad_options_are_one_line_and_exit_2(cli, scene_file, args, message, tmp_path):
+    code, _, stderr = cli("ground", str(scene_file), *args, "--store", str(tmp_path / "kg"))
     assert code == 2 and message in stderr and len(stderr.strip().splitlines()) == 1
 
 
 def test_bad_recording_is_one_line_and_exit_2(cli, tmp_path):
     bad = tmp_path / "bad.json"
     bad.write_text("{}")
-    code, _, stderr = cli("ground", str(bad))
+    code, _, stderr = cli("ground", str(bad), "--store", str(tmp_path / "kg"))
     assert code == 2 and "bad.json" in stderr and len(stderr.strip().splitlines()) == 1

@@ -1,0 +1,61 @@
+"""The knowledge graph on the ten real KIT takes: each step per take, and loading against raw bulk_load.
+
+For every take: read, ground, populate, rules and reasoner seconds (in the worker-side pipeline), the
+triples of its graphs, and the seconds :func:`kg.pipeline.load_into` takes to put them into an on-disk
+store. The baseline is pyoxigraph's own ``bulk_load`` of the very same N-Triples into a fresh on-disk
+store, measured in the same run, so the ratio says what the atomic-replacement path costs.
+"""
+
+from __future__ import annotations
+
+import tempfile
+import time
+from pathlib import Path
+
+import pyoxigraph as ox
+
+from benchmarks.harness import Report
+from grounding import datasets
+from grounding.readers import kit, read
+from kg.pipeline import Settings, build, load_into
+from kg.store import GraphStore
+
+
+def run(report: Report) -> None:
+    takes = kit.find_takes(datasets.dataset(datasets.KIT_TAKES))
+    settings = Settings()
+    totals = {"read": 0.0, "ground": 0.0, "populate": 0.0, "rules": 0.0, "reasoner": 0.0, "load": 0.0, "raw": 0.0}
+    triples = 0
+    with tempfile.TemporaryDirectory() as tmp:
+        store = GraphStore(Path(tmp) / "kg")
+        raw = ox.Store(str(Path(tmp) / "raw"))
+        for take in takes:
+            started = time.perf_counter()
+            recording = read(take)
+            totals["read"] += time.perf_counter() - started
+            built = build(recording, settings)
+            for step in ("ground", "populate", "rules", "reasoner"):
+                totals[step] += built.seconds[step]
+            started = time.perf_counter()
+            load_into(store, built)
+            totals["load"] += time.perf_counter() - started
+            started = time.perf_counter()
+            for graph in built.graphs:
+                raw.bulk_load(graph.ntriples, ox.RdfFormat.N_TRIPLES, to_graph=ox.NamedNode(graph.graph))
+            totals["raw"] += time.perf_counter() - started
+            triples += built.triples
+            report.add("kg", f"{recording.id}: triples", built.triples, "")
+        # Loading again replaces every graph: the transactional path of a store that already holds them.
+        started = time.perf_counter()
+        for take in takes[:3]:
+            load_into(store, build(read(take), settings))
+        replace = time.perf_counter() - started
+    n = len(takes)
+    for step in ("read", "ground", "populate", "rules", "reasoner", "load"):
+        report.add("kg", f"KIT per take: {step} ({settings.reasoner} reasoner)" if step == "reasoner"
+                   else f"KIT per take: {step}", totals[step] / n, "s")
+    report.add("kg", "KIT per take: all steps", sum(v for k, v in totals.items() if k != "raw") / n, "s")
+    report.add("kg", "load into a new graph", triples / totals["load"], "triples/s")
+    report.add("kg", "baseline: raw bulk_load of the same N-Triples", triples / totals["raw"], "triples/s")
+    report.add("kg", "load / raw bulk_load", totals["load"] / totals["raw"], "×")
+    report.add("kg", "replace 3 existing graphs (build + atomic replacement)", replace / 3, "s per take")
