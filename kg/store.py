@@ -17,6 +17,7 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Protocol
 
 import pyoxigraph as ox
 
@@ -40,6 +41,24 @@ class GraphData:
         return self.ntriples.count(b"\n")
 
 
+class Store(Protocol):
+    """The store API every command uses: :class:`GraphStore` (embedded) and :class:`kg.remote.RemoteStore`
+    (a SPARQL 1.1 endpoint) implement it with the same meaning, including all-or-nothing replacement."""
+
+    def __enter__(self) -> Store: ...
+    def __exit__(self, *exc_info: object) -> None: ...
+    def close(self) -> None: ...
+    def graphs(self) -> list[str]: ...
+    def has_graph(self, graph: str) -> bool: ...
+    def triples(self, graph: str | None = None) -> int: ...
+    def replace_graphs(self, data: Iterable[GraphData]) -> None: ...
+    def drop_graphs(self, graphs: Iterable[str]) -> None: ...
+    def query(self, sparql: str, *, graphs: list[str] | None = None,
+              functions: Mapping[ox.NamedNode, object] | None = None) -> ox.QuerySolutions | ox.QueryTriples | bool: ...
+    def update(self, sparql: str, *, functions: Mapping[ox.NamedNode, object] | None = None) -> None: ...
+    def dump(self, graph: str, format: ox.RdfFormat = ox.RdfFormat.N_TRIPLES) -> bytes: ...
+
+
 class GraphStore:
     """A pyoxigraph store holding the ontology graph and, per recording, its data and inferred graphs."""
 
@@ -56,6 +75,18 @@ class GraphStore:
                 self.store = ox.Store(str(self.path))
         except OSError as err:
             raise StoreError(f"cannot open the store at {self.path}: {err}") from None
+
+    def __enter__(self) -> GraphStore:
+        return self
+
+    def __exit__(self, *exc_info: object) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """Release the store's files (RocksDB's lock included) now, not whenever the object is collected:
+        an exception's traceback can keep the object alive, and a second handle in the same process on a
+        folder still open for writing is not safe. The object is unusable afterwards."""
+        self.store = None
 
     def graphs(self) -> list[str]:
         """IRIs of the named graphs, sorted."""

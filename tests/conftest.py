@@ -74,3 +74,103 @@ def cli(capsys):
         return exited.value.code, captured.out, captured.err
 
     return run
+
+
+# -- servers the tests start on 127.0.0.1 and always stop ----------------------------------------------
+
+def free_port() -> int:
+    """A TCP port on 127.0.0.1 that nothing listens on right now."""
+    import socket  # noqa: PLC0415
+
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+def require_program(name: str) -> str:
+    """The path of a program the tests run (skipped locally when missing, a failure under CI=true)."""
+    import shutil  # noqa: PLC0415
+    import sys  # noqa: PLC0415
+
+    found = shutil.which(name, path=os.path.dirname(sys.executable)) or shutil.which(name)
+    if found is None:
+        message = f"{name} is not installed (.ci/run installs it)"
+        if os.environ.get("CI", "").lower() == "true":
+            pytest.fail(f"CI=true: {message}")
+        pytest.skip(message)
+    return found
+
+
+class RunningServer:
+    """A server process started by a test: its base URL, its log, and a way to stop it."""
+
+    def __init__(self, command: list[str], url: str, log: Path, env: dict[str, str] | None = None) -> None:
+        import subprocess  # noqa: PLC0415
+
+        self.url, self.log = url, log
+        self._out = open(log, "wb")
+        self.process = subprocess.Popen(command, stdout=self._out, stderr=subprocess.STDOUT,
+                                        env={**os.environ, **(env or {})})
+
+    def wait_until_up(self, probe: str, seconds: float = 30.0) -> None:
+        """Wait until ``GET url + probe`` answers (any status), or fail with the server's log."""
+        import time  # noqa: PLC0415
+
+        import httpx  # noqa: PLC0415
+
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            if self.process.poll() is not None:
+                break
+            try:
+                httpx.get(self.url + probe, timeout=2.0)
+                return
+            except httpx.HTTPError:
+                time.sleep(0.1)
+        self.stop()
+        pytest.fail(f"server {self.url} did not come up: {self.log.read_text(errors='replace')[-2000:]}")
+
+    def stop(self) -> None:
+        """Terminate the process (kill it if it does not end in 10 s)."""
+        import subprocess  # noqa: PLC0415
+
+        if self.process.poll() is None:
+            self.process.terminate()
+            try:
+                self.process.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait()
+        self._out.close()
+
+
+@pytest.fixture(scope="module")
+def start_server(tmp_path_factory):
+    """Start server processes for a test module: ``start_server(command, url, probe)``; all are stopped after it."""
+    started: list[RunningServer] = []
+
+    def start(command: list[str], url: str, probe: str = "", env: dict[str, str] | None = None) -> RunningServer:
+        log = tmp_path_factory.mktemp("server") / "server.log"
+        server = RunningServer(command, url, log, env)
+        started.append(server)
+        server.wait_until_up(probe)
+        return server
+
+    yield start
+    for server in started:
+        server.stop()
+
+
+def example_graphs() -> list:
+    """The worked example ABoxes of ``ontology/examples`` as :class:`kg.store.GraphData`, one graph per recording."""
+    from rdflib import Graph  # noqa: PLC0415
+
+    from kg.store import GraphData  # noqa: PLC0415
+    from ontology.namespaces import AKG, RDF  # noqa: PLC0415
+
+    graphs = []
+    for path in sorted((Path(__file__).resolve().parent.parent / "ontology" / "examples").glob("*.ttl")):
+        graph = Graph().parse(path)
+        recording = next(graph.subjects(RDF.type, AKG.Recording))
+        graphs.append(GraphData(str(recording), graph.serialize(format="nt", encoding="utf-8")))
+    return graphs

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated, Optional
@@ -11,7 +12,8 @@ from rich.console import Console
 
 from grounding.readers import FORMATS, read
 from grounding.recording import Recording
-from kg.store import GraphStore, StoreError
+from kg.remote import RemoteStore, is_endpoint
+from kg.store import GraphStore, Store, StoreError
 
 console = Console()
 errors = Console(stderr=True)
@@ -29,14 +31,25 @@ RateOption = Annotated[
 #: Where the CLI keeps its knowledge graph unless told otherwise.
 DEFAULT_STORE = Path("activitykg-store")
 
+#: The environment variable holding the bearer token of a SPARQL endpoint's updates: the one
+#: ``activitykg serve --allow-update`` accepts, and the one ``--store URL`` sends.
+TOKEN_ENV = "ACTIVITYKG_TOKEN"
+
 StoreOption = Annotated[
-    Path,
-    typer.Option("--store", help="The knowledge-graph store (an Oxigraph folder; created when missing)."),
+    str,
+    typer.Option("--store", help="The knowledge-graph store: an Oxigraph folder (created when missing), or a "
+                 f"SPARQL 1.1 endpoint URL such as http://127.0.0.1:7878/ (bearer token from ${TOKEN_ENV})."),
 ]
 
 
-def open_store(path: Path, *, read_only: bool = False) -> GraphStore:
-    """The store at ``path``; reading a store that does not exist is an error naming the path."""
+def open_store(location: str | Path, *, read_only: bool = False) -> Store:
+    """The store at ``location``: a folder, or a SPARQL endpoint URL (:meth:`kg.remote.RemoteStore.from_url`).
+
+    Reading a folder that does not exist is an error naming the path.
+    """
+    if is_endpoint(str(location)):
+        return RemoteStore.from_url(str(location), token=os.environ.get(TOKEN_ENV) or None)
+    path = Path(location)
     if read_only and not path.exists():
         raise StoreError(f"no store at {path} (build one with `activitykg ground RECORDING --store {path}`)")
     return GraphStore(path, read_only=read_only)

@@ -1,5 +1,58 @@
-"""``activitykg export``: export a recording's graph for KnowRob/openEASE and other tools."""
+"""``activitykg export``: recordings' knowledge graphs as one document, or as a NEEM for KnowRob / openEASE.
 
-from kg.cli.common import pending
+``--format neem`` writes RDF/XML that a KnowRob knowledge base loads (:mod:`kg.export` says what is
+translated and why); ``owl`` (RDF/XML), ``ttl`` and ``jsonld`` write the graphs as the store holds
+them. ``--tf RECORDING`` also writes the recording's poses per frame beside the document, as the JSON
+lines of KnowRob's MongoDB ``tf`` collection (``mongoimport --collection tf --file OUT.tf.json``).
+"""
 
-register = pending("export", "publishing issue")
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from kg.cli.common import DEFAULT_STORE, RateOption, StoreOption, console, load_recording, open_store
+from kg.export import FORMATS, ExportError, export, select_graphs, tf_documents, write_tf
+from kg.pipeline import KG_GROUNDING
+
+
+def tf_path(out: Path) -> Path:
+    """Where the tf stream of an export to ``out`` goes: beside it, ``<stem>.tf.json``."""
+    return out.with_name(f"{out.stem}.tf.json")
+
+
+def export_command(
+    format: Annotated[str, typer.Option("--format", "-f", help=f"One of {', '.join(FORMATS)}.")],
+    out: Annotated[Path, typer.Option("--out", "-o", help="The file to write.")],
+    graph: Annotated[Optional[str], typer.Option(
+        "--graph", help="The recording to export: its id or graph IRI (default: every recording).")] = None,
+    store: StoreOption = str(DEFAULT_STORE),
+    tf: Annotated[Optional[Path], typer.Option(
+        "--tf", help="The recording file the graph was built from: also write its poses per frame as "
+                     "KnowRob tf documents to OUT's stem + .tf.json.")] = None,
+    rate: RateOption = None,
+) -> None:
+    """Export recordings' knowledge graphs (neem: for KnowRob / openEASE)."""
+    if format not in FORMATS:
+        raise ExportError(f"--format {format!r}: expected one of {', '.join(FORMATS)}")
+    if out.is_dir() or not out.parent.is_dir():
+        raise ExportError(f"--out {out}: give a file in an existing folder")
+    source = open_store(store, read_only=True)
+    graphs = select_graphs(source, graph)
+    if tf is not None and len(graphs) != 1:
+        raise ExportError("--tf writes the poses of one recording: choose it with --graph")
+    result = export(source, graphs, format)
+    out.write_bytes(result.data)
+    console.print(f"wrote {out} ({format}: {len(graphs)} recording(s), {result.actions} actions, "
+                  f"{result.triples} triples)")
+    if tf is not None:
+        recording = load_recording(tf, None, rate)
+        poses = write_tf(tf_documents(recording, graphs[0], KG_GROUNDING), tf_path(out))
+        console.print(f"wrote {tf_path(out)} ({poses} poses; mongoimport --collection tf --file {tf_path(out)})")
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``activitykg export`` to the CLI."""
+    app.command("export")(export_command)

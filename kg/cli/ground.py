@@ -122,11 +122,11 @@ def ground_command(
         raise RecordingError(recording, "holds no recordings of a known format")
     if fluents_out is not None and len(paths) > 1:
         raise ConfigError("--fluents-out takes one recording; give a recording, not a folder")
-    target = open_store(store or DEFAULT_STORE)
     options = {} if rate is None else {"rate": rate}
-    failed = _build_into(target, paths, format, options, settings, workers, fluents_out)
-    console.print(f"store {store or DEFAULT_STORE}: {target.triples()} triples in {len(target.graphs())} graphs",
-                  soft_wrap=True)
+    with open_store(store or DEFAULT_STORE) as target:
+        failed = _build_into(target, paths, format, options, settings, workers, fluents_out)
+        console.print(f"store {store or DEFAULT_STORE}: {target.triples()} triples in {len(target.graphs())} "
+                      "graphs", soft_wrap=True)
     if failed:
         raise typer.Exit(code=2)
 

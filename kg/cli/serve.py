@@ -1,5 +1,73 @@
-"""``activitykg serve``: a SPARQL endpoint with dereferenceable IRIs."""
+"""``activitykg serve``: the store as a SPARQL 1.1 endpoint with dereferenceable IRIs (:mod:`kg.server`).
 
-from kg.cli.common import pending
+Read-only and on the loopback interface unless told otherwise. ``--allow-update`` accepts SPARQL
+Update and Graph Store writes from clients that send the bearer token in ``$ACTIVITYKG_TOKEN`` (read
+from the environment, so that it shows in no process list).
+"""
 
-register = pending("serve", "publishing issue")
+from __future__ import annotations
+
+import ipaddress
+import os
+import secrets
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from grounding.errors import ConfigError
+from kg.cli.common import DEFAULT_STORE, TOKEN_ENV, console, errors
+from kg.server.app import ServerSettings, check_store, listen, serve
+from ontology.namespaces import DEFAULT_BASE, checked_base
+
+#: The shortest bearer token accepted (``secrets.token_urlsafe()`` makes 43 characters).
+MIN_TOKEN_LENGTH = 16
+
+
+def _is_loopback(host: str) -> bool:
+    if host == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
+
+
+def serve_command(
+    store: Annotated[Path, typer.Option("--store", help="The Oxigraph store folder to serve.")] = DEFAULT_STORE,
+    host: Annotated[str, typer.Option("--host", help="Interface to listen on (loopback by default).")] = "127.0.0.1",
+    port: Annotated[int, typer.Option("--port", min=1, max=65535, help="TCP port.")] = 7878,
+    base: Annotated[str, typer.Option("--base", help="Base IRI of the served data: request paths are IRIs "
+                                      "under it.")] = DEFAULT_BASE,
+    timeout: Annotated[float, typer.Option("--timeout", min=0.1, help="Seconds a query or update may run "
+                                           "before it is stopped.")] = 30.0,
+    max_result_mb: Annotated[int, typer.Option("--max-result-mb", min=1, help="Largest answer, in MB.")] = 100,
+    workers: Annotated[int, typer.Option("--workers", min=1, help="Worker processes answering queries.")
+                       ] = max(2, os.cpu_count() or 1),
+    allow_update: Annotated[bool, typer.Option("--allow-update", help=f"Accept SPARQL Update and Graph Store "
+                                               f"writes with the bearer token in ${TOKEN_ENV}.")] = False,
+    allow_service: Annotated[bool, typer.Option("--allow-service", help="Allow SERVICE federation and LOAD "
+                                                "(the server then fetches from the network).")] = False,
+) -> None:
+    """Serve the knowledge graph: SPARQL endpoint, Graph Store, Linked Data pages, ontology documentation."""
+    token = os.environ.get(TOKEN_ENV) or None
+    if allow_update and (token is None or len(token) < MIN_TOKEN_LENGTH):
+        suggestion = secrets.token_urlsafe()
+        raise ConfigError(f"--allow-update needs a bearer token of at least {MIN_TOKEN_LENGTH} characters in "
+                          f"${TOKEN_ENV} (e.g. export {TOKEN_ENV}={suggestion})")
+    settings = ServerSettings(store, checked_base(base), timeout, max_result_mb, workers, allow_update,
+                              token if allow_update else None, allow_service)
+    check_store(settings)
+    listener = listen(host, port)
+    if not _is_loopback(host):
+        errors.print(f"activitykg serve: listening on {host}: reachable from other machines", markup=False)
+    mode = "updates with the bearer token" if allow_update else "read-only"
+    console.print(f"serving {store} at http://{host}:{port}/ (SPARQL endpoint /query; {mode}; {workers} workers, "
+                  f"timeout {timeout:g} s, results up to {max_result_mb} MB)", markup=False, highlight=False,
+                  soft_wrap=True)
+    serve(settings, listener)
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``activitykg serve`` to the CLI."""
+    app.command("serve")(serve_command)

@@ -1,0 +1,324 @@
+"""The Starlette application of ``activitykg serve``, and :func:`serve`, which runs it with uvicorn.
+
+| path | what |
+|---|---|
+| ``/`` | start page (HTML) or, for RDF clients, the service description |
+| ``/query``, ``/sparql`` | SPARQL 1.1 Protocol queries (GET, POST); without one, the Service Description |
+| ``/update`` | SPARQL 1.1 Update, POST, with ``--allow-update`` and the bearer token |
+| ``/store?graph=IRI`` | SPARQL 1.1 Graph Store Protocol: GET/HEAD; PUT, POST, DELETE as updates are |
+| ``/ontology…`` | the ontology: pyLODE documentation for browsers, the OWL document as RDF otherwise |
+| anything else | the resource ``<base><path>``: its statements, as HTML or RDF by ``Accept`` |
+
+The layout of query, update and store endpoints is Oxigraph's, so ``--store http://host:port/``
+reaches an ``activitykg serve`` and an ``oxigraph serve`` alike. Every answer varies by ``Accept``;
+every error is one line of text with its status (see :mod:`kg.server.errors`).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import hmac
+import json
+import socket
+import tempfile
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
+from dataclasses import dataclass
+from functools import cache
+from http import HTTPStatus
+from pathlib import Path
+
+import pyoxigraph as ox
+import uvicorn
+from starlette.applications import Starlette
+from starlette.requests import Request
+from starlette.responses import HTMLResponse, PlainTextResponse, Response
+from starlette.routing import Route
+
+from grounding.errors import ConfigError
+from kg.server import pages, tasks
+from kg.server.errors import EndpointError
+from kg.server.executor import Executor
+from kg.server.negotiation import GRAPHS, HTML, RESULTS, canonical, negotiate
+from kg.server.protocol import read_operation, refuse_network_access
+from kg.store import GraphStore, StoreError
+from ontology.namespaces import DEFAULT_BASE, RDF, SD
+from ontology.publish import serialise, write_html
+
+#: The ontology document in each RDF syntax, by the name :func:`ontology.publish.serialise` knows it.
+_ONTOLOGY_SYNTAXES = {ox.RdfFormat.TURTLE: "ttl", ox.RdfFormat.RDF_XML: "owl", ox.RdfFormat.JSON_LD: "jsonld",
+                      ox.RdfFormat.N_TRIPLES: "nt"}
+
+_DESCRIBE = "CONSTRUCT { ?x ?p ?o . ?s ?q ?x } WHERE { { ?x ?p ?o } UNION { ?s ?q ?x } }"
+_DESCRIPTION_ROWS = f"""SELECT ?x ?direction ?property ?value ?graph WHERE {{
+  {{ GRAPH ?graph {{ ?x ?property ?value }} BIND ("out" AS ?direction) }}
+  UNION {{ GRAPH ?graph {{ ?value ?property ?x }} BIND ("in" AS ?direction) }}
+}} ORDER BY DESC(?direction) ?property ?value LIMIT {pages.MAX_ROWS}"""
+
+
+@dataclass(frozen=True)
+class ServerSettings:
+    """What ``activitykg serve`` was started with."""
+
+    store: Path
+    base: str = DEFAULT_BASE
+    timeout: float = 30.0
+    max_result_mb: int = 100
+    workers: int = 2
+    allow_update: bool = False
+    token: str | None = None
+    allow_service: bool = False
+
+    @property
+    def max_bytes(self) -> int:
+        """The result-size limit in bytes."""
+        return self.max_result_mb * 2**20
+
+
+def check_store(settings: ServerSettings) -> None:
+    """Fail early, with the path, if the store cannot be served (created when updates are allowed)."""
+    if settings.allow_update:
+        GraphStore(settings.store).close()  # creates it if missing; closed, as only the writer process writes
+        return
+    if not settings.store.is_dir():
+        raise StoreError(f"no store at {settings.store} (build one with "
+                         f"`activitykg ground RECORDING --store {settings.store}`, or serve with --allow-update)")
+    try:
+        GraphStore(settings.store, read_only=True).close()
+    except StoreError as err:
+        raise StoreError(f"{settings.store} is not an Oxigraph store: {err}") from None
+
+
+def create_app(settings: ServerSettings) -> Starlette:
+    """The application serving one store (its workers start with the application's lifespan)."""
+    if settings.allow_update and not settings.token:
+        raise EndpointError("updates need a bearer token (ACTIVITYKG_TOKEN)")
+    linker = pages.Linker(settings.base)
+    state: dict[str, Executor] = {}
+
+    @asynccontextmanager
+    async def lifespan(_app: Starlette) -> AsyncIterator[None]:
+        state["executor"] = Executor(str(settings.store), workers=settings.workers, timeout=settings.timeout,
+                                     writable=settings.allow_update)
+        try:
+            yield
+        finally:
+            state.pop("executor").stop()
+
+    def executor() -> Executor:
+        return state["executor"]
+
+    def authorise(request: Request) -> None:
+        if not settings.allow_update:
+            raise EndpointError("this endpoint is read-only (start `activitykg serve --allow-update` with "
+                            "ACTIVITYKG_TOKEN set to accept updates)", HTTPStatus.FORBIDDEN)
+        scheme, _, token = request.headers.get("authorization", "").partition(" ")
+        if scheme.lower() != "bearer" or not token:
+            raise EndpointError("updates need the header 'Authorization: Bearer <token>'", HTTPStatus.UNAUTHORIZED)
+        if not hmac.compare_digest(token.strip().encode(), settings.token.encode()):
+            raise EndpointError("the bearer token is not this server's", HTTPStatus.UNAUTHORIZED)
+
+    async def service_description(request: Request, media_type: str) -> Response:
+        graphs = await executor().read(tasks.list_graphs)
+        triples = _service_description(str(request.base_url) + "query", graphs, settings)
+        body = ox.serialize(sorted(triples, key=str), format=GRAPHS[media_type], prefixes={"sd": str(SD)})
+        return Response(body, media_type=canonical(media_type, GRAPHS), headers={"Vary": "Accept"})
+
+    async def query(request: Request) -> Response:
+        operation = await read_operation(request, "query")
+        accept = request.headers.get("accept")
+        if operation.text is None:
+            if request.method == "POST":
+                raise EndpointError("the request has no 'query'", HTTPStatus.BAD_REQUEST)
+            media_type = _graph_type(accept)
+            if media_type == HTML:
+                return HTMLResponse(pages.page("SPARQL query", pages.query_form()))
+            return await service_description(request, media_type)
+        if not settings.allow_service:
+            refuse_network_access(operation.text)
+        results_type, graph_type = negotiate(accept, list(RESULTS)), negotiate(accept, list(GRAPHS))
+        task = tasks.QueryTask(
+            operation.text,
+            ox.QueryResultsFormat.JSON.media_type if results_type == HTML else results_type,
+            ox.RdfFormat.TURTLE.media_type if graph_type == HTML else graph_type,
+            settings.max_bytes, operation.default_graphs, operation.named_graphs)
+        answer = await executor().read(tasks.run_query, task)
+        if answer.is_graph and graph_type == HTML:
+            return HTMLResponse(pages.text_page("SPARQL query", answer.body.decode()), headers={"Vary": "Accept"})
+        if not answer.is_graph and results_type == HTML:
+            page = pages.results_page(json.loads(answer.body), linker, operation.text)
+            return HTMLResponse(page, headers={"Vary": "Accept"})
+        offers = GRAPHS if answer.is_graph else RESULTS
+        return Response(answer.body, media_type=canonical(answer.media_type, offers), headers={"Vary": "Accept"})
+
+    async def update(request: Request) -> Response:
+        authorise(request)
+        operation = await read_operation(request, "update")
+        if operation.text is None:
+            raise EndpointError("the request has no 'update'", HTTPStatus.BAD_REQUEST)
+        if operation.default_graphs or operation.named_graphs:
+            raise EndpointError("using-graph-uri / using-named-graph-uri are not supported: write USING or WITH in "
+                             "the update instead", HTTPStatus.BAD_REQUEST)
+        if not settings.allow_service:
+            refuse_network_access(operation.text)
+        await executor().write(tasks.apply_update, operation.text)
+        return Response(status_code=204)
+
+    async def graph_store(request: Request) -> Response:
+        graph = _graph_parameter(request)
+        if request.method in ("GET", "HEAD"):
+            media_type = _graph_type(request.headers.get("accept"))
+            syntax = ox.RdfFormat.TURTLE.media_type if media_type == HTML else media_type
+            answer = await executor().read(tasks.dump_graph, graph, syntax, settings.max_bytes)
+            if answer is None:
+                raise EndpointError(f"no graph <{graph}> in this store", HTTPStatus.NOT_FOUND)
+            if media_type == HTML:
+                return HTMLResponse(pages.text_page(graph, answer.body.decode()))
+            return Response(answer.body, media_type=canonical(media_type, GRAPHS), headers={"Vary": "Accept"})
+        authorise(request)
+        if request.method == "DELETE":
+            if not await executor().write(tasks.delete_graph, graph):
+                raise EndpointError(f"no graph <{graph}> in this store", HTTPStatus.NOT_FOUND)
+            return Response(status_code=204)
+        media_type = request.headers.get("content-type", "").split(";")[0].strip().lower()
+        if GRAPHS.get(media_type) is None:
+            readable = ", ".join(m for m, f in GRAPHS.items() if f is not None)
+            raise EndpointError(f"send the graph as one of {readable} (got {media_type or 'no Content-Type'})",
+                                HTTPStatus.UNSUPPORTED_MEDIA_TYPE)
+        replace = request.method == "PUT"  # POST merges
+        created = await executor().write(tasks.store_graph, graph, await request.body(), media_type, replace)
+        return Response(status_code=201 if created else 204)
+
+    async def ontology_document(request: Request) -> Response:
+        media_type = _graph_type(request.headers.get("accept"))
+        if media_type == HTML:
+            return HTMLResponse(await asyncio.to_thread(_ontology_html), headers={"Vary": "Accept"})
+        body = await asyncio.to_thread(serialise, _ONTOLOGY_SYNTAXES[GRAPHS[media_type]])
+        return Response(body, media_type=canonical(media_type, GRAPHS), headers={"Vary": "Accept"})
+
+    async def start(request: Request) -> Response:
+        media_type = negotiate(request.headers.get("accept"), [HTML, *(m for m in GRAPHS if m != HTML)])
+        if media_type is None:
+            raise _not_acceptable()
+        if media_type != HTML:
+            return await service_description(request, media_type)
+        graphs = await executor().read(tasks.list_graphs)
+        return HTMLResponse(pages.start_page(graphs, linker, writable=settings.allow_update),
+                            headers={"Vary": "Accept"})
+
+    async def resource(request: Request) -> Response:
+        # The raw path keeps the percent-encoding the IRIs were minted with (``right%20hand_1``).
+        iri = settings.base + request.scope["raw_path"].decode("latin-1").lstrip("/")
+        try:
+            ox.NamedNode(iri)
+        except ValueError:
+            raise EndpointError(f"{iri} is not an IRI", HTTPStatus.NOT_FOUND) from None
+        if not await executor().read(tasks.exists, iri):
+            raise EndpointError(f"this store says nothing about <{iri}>", HTTPStatus.NOT_FOUND)
+        media_type = _graph_type(request.headers.get("accept"))
+        if media_type == HTML:
+            task = tasks.QueryTask(_DESCRIPTION_ROWS, ox.QueryResultsFormat.JSON.media_type, None, settings.max_bytes,
+                                   bindings=(("x", iri),))
+            answer = await executor().read(tasks.run_query, task)
+            return HTMLResponse(pages.description_page(iri, json.loads(answer.body), linker),
+                                headers={"Vary": "Accept"})
+        task = tasks.QueryTask(_DESCRIBE, None, media_type, settings.max_bytes, bindings=(("x", iri),))
+        answer = await executor().read(tasks.run_query, task)
+        return Response(answer.body, media_type=canonical(media_type, GRAPHS), headers={"Vary": "Accept"})
+
+    async def endpoint_error(request: Request, error: EndpointError) -> Response:
+        headers = {"WWW-Authenticate": 'Bearer realm="activitykg"'} if error.status == 401 else {}
+        return PlainTextResponse(f"{error}\n", status_code=error.status, headers=headers)
+
+    routes = [
+        Route("/", start, methods=["GET", "HEAD"]),
+        Route("/query", query, methods=["GET", "POST"]),
+        Route("/sparql", query, methods=["GET", "POST"]),
+        Route("/update", update, methods=["POST"]),
+        Route("/store", graph_store, methods=["GET", "HEAD", "PUT", "POST", "DELETE"]),
+        Route("/ontology", ontology_document, methods=["GET", "HEAD"]),
+        Route("/ontology/{rest:path}", ontology_document, methods=["GET", "HEAD"]),
+        Route("/{path:path}", resource, methods=["GET", "HEAD"]),
+    ]
+    return Starlette(routes=routes, lifespan=lifespan, exception_handlers={EndpointError: endpoint_error})
+
+
+def _not_acceptable() -> NotAcceptable:
+    offers = ", ".join(GRAPHS)
+    return EndpointError(f"this resource is available as {offers}; the request's Accept allows none",
+                         HTTPStatus.NOT_ACCEPTABLE)
+
+
+def _graph_type(accept: str | None) -> str:
+    """The negotiated media type of a graph answer (:class:`NotAcceptable` if there is none)."""
+    media_type = negotiate(accept, list(GRAPHS))
+    if media_type is None:
+        raise _not_acceptable()
+    return media_type
+
+
+def _graph_parameter(request: Request) -> str:
+    """The ``graph`` of a Graph Store Protocol request (named graphs only: see the message)."""
+    graphs = request.query_params.getlist("graph")
+    if "default" in request.query_params:
+        raise EndpointError("this store keeps its data in named graphs, one per recording; the default graph of its "
+                            "SPARQL endpoint is their union (read it with a query); name a graph with ?graph=IRI",
+                            HTTPStatus.BAD_REQUEST)
+    if len(graphs) != 1:
+        raise EndpointError("name exactly one graph with ?graph=IRI", HTTPStatus.BAD_REQUEST)
+    try:
+        return ox.NamedNode(graphs[0]).value
+    except ValueError as err:
+        raise EndpointError(f"graph={graphs[0]!r} is not an IRI: {err}", HTTPStatus.BAD_REQUEST) from None
+
+
+def _service_description(endpoint: str, graphs: list[tuple[str, str | None]],
+                         settings: ServerSettings) -> list[ox.Triple]:
+    """The SPARQL 1.1 Service Description of this endpoint: languages, result formats, features, dataset."""
+    def node(iri: str) -> ox.NamedNode:
+        return ox.NamedNode(str(iri))
+
+    service, dataset, default = ox.BlankNode(), ox.BlankNode(), ox.BlankNode()
+    a = node(RDF.type)
+    triples = [ox.Triple(service, a, node(SD.Service)), ox.Triple(service, node(SD.endpoint), node(endpoint)),
+               ox.Triple(service, node(SD.supportedLanguage), node(SD.SPARQL11Query)),
+               ox.Triple(service, node(SD.feature), node(SD.UnionDefaultGraph)),
+               ox.Triple(service, node(SD.defaultDataset), dataset), ox.Triple(dataset, a, node(SD.Dataset)),
+               ox.Triple(dataset, node(SD.defaultGraph), default), ox.Triple(default, a, node(SD.Graph))]
+    if settings.allow_update:
+        triples.append(ox.Triple(service, node(SD.supportedLanguage), node(SD.SPARQL11Update)))
+    if settings.allow_service:
+        triples.append(ox.Triple(service, node(SD.feature), node(SD.BasicFederatedQuery)))
+    formats = {f.iri for f in (*RESULTS.values(), *GRAPHS.values()) if f is not None}
+    triples += [ox.Triple(service, node(SD.resultFormat), node(iri)) for iri in sorted(formats)]
+    for graph, _label in graphs:
+        named = ox.BlankNode()
+        triples += [ox.Triple(dataset, node(SD.namedGraph), named), ox.Triple(named, a, node(SD.NamedGraph)),
+                    ox.Triple(named, node(SD.name), node(graph))]
+    return triples
+
+
+@cache
+def _ontology_html() -> str:
+    """pyLODE's documentation of the ontology (made once, on the first request: it takes a few seconds)."""
+    with tempfile.TemporaryDirectory(prefix="activitykg-docs-") as folder:
+        return write_html(Path(folder)).read_text(encoding="utf-8")
+
+
+def listen(host: str, port: int) -> socket.socket:
+    """A socket bound to ``host:port`` (bound here rather than by uvicorn, so that a port in use is one
+    clear :class:`ConfigError`, not a log line)."""
+    listener = socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET)
+    listener.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+    try:
+        listener.bind((host, port))
+    except OSError as err:
+        listener.close()
+        raise ConfigError(f"--host {host} --port {port}: cannot listen there ({err.strerror})") from None
+    return listener
+
+
+def serve(settings: ServerSettings, listener: socket.socket) -> None:
+    """Run the server on a bound socket until interrupted (call :func:`check_store` first)."""
+    config = uvicorn.Config(create_app(settings), log_level="warning", lifespan="on", server_header=False)
+    uvicorn.Server(config).run(sockets=[listener])

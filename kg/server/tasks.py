@@ -1,0 +1,205 @@
+"""What the worker processes of :mod:`kg.server.executor` do: queries, descriptions and writes on the store.
+
+Readers hold the store open read-only, one handle per process, and reopen it when the server's
+write generation has moved on (a read-only RocksDB handle does not see later writes). Writes open
+the store read-write for the one operation and close it explicitly before returning or raising, so
+that no write handle stays open beside the readers' (Oxigraph leaves reading while another process
+writes undefined; the executor lets no read run during a write) nor beside the next write's (an
+exception's traceback, which pebble keeps until the next task, would otherwise keep it open: a
+failed update followed by a ``DROP`` lost the ``DROP``).
+
+Every answer is serialised here, into a buffer that refuses to grow past the configured result
+size, so an oversized result is stopped where it is produced.
+"""
+
+from __future__ import annotations
+
+import signal
+from dataclasses import dataclass
+from http import HTTPStatus
+from multiprocessing.sharedctypes import Synchronized
+
+import pyoxigraph as ox
+
+from kg.server.errors import EndpointError
+from kg.server.negotiation import GRAPHS, RESULTS
+from kg.store import GraphData, GraphStore, StoreError
+from ontology.namespaces import RDFS
+
+
+@dataclass(frozen=True)
+class QueryTask:
+    """A SPARQL query and how to answer it.
+
+    ``results_type`` / ``graph_type``: the negotiated media type for SELECT/ASK and for
+    CONSTRUCT/DESCRIBE answers (``None``: the client accepts none). ``default_graphs``: the
+    ``default-graph-uri``s (their union is the default graph; none: the union of all graphs);
+    ``named_graphs``: the ``named-graph-uri``s (none: every named graph). ``bindings``: variables
+    bound to IRIs before evaluation (how descriptions name their resource without building text).
+    """
+
+    sparql: str
+    results_type: str | None
+    graph_type: str | None
+    max_bytes: int
+    default_graphs: tuple[str, ...] = ()
+    named_graphs: tuple[str, ...] = ()
+    bindings: tuple[tuple[str, str], ...] = ()
+
+
+@dataclass(frozen=True)
+class Answer:
+    """A serialised answer, its media type, and whether it is a graph (else SELECT/ASK results)."""
+
+    media_type: str
+    body: bytes
+    is_graph: bool
+
+
+class _Bounded:
+    """A binary output that raises :class:`ResultTooLarge` once more than ``limit`` bytes are written."""
+
+    def __init__(self, limit: int) -> None:
+        self.limit = limit
+        self.buffer = bytearray()
+
+    def write(self, data: bytes) -> int:
+        self.buffer += data
+        if len(self.buffer) > self.limit:
+            raise EndpointError(f"the result is larger than this server's limit of {self.limit // 2**20} MB "
+                                 "(narrow the query, add LIMIT/OFFSET to page through it, or start the server "
+                                 "with a larger --max-result-mb)", HTTPStatus.UNPROCESSABLE_ENTITY)
+        return len(data)
+
+    def flush(self) -> None:
+        """Nothing to flush: the buffer is the output."""
+
+
+# -- readers -------------------------------------------------------------------------------------------
+
+class _Reader:
+    """This process's read-only handle on the store, reopened when the write generation changes."""
+
+    def __init__(self, path: str, generation: Synchronized) -> None:
+        self.path, self.generation = path, generation
+        self.seen = -1
+        self.store: ox.Store | None = None
+
+    def get(self) -> ox.Store:
+        current = self.generation.value
+        if self.store is None or current != self.seen:
+            self.store = None  # close the stale handle first
+            self.store = ox.Store.read_only(self.path)
+            self.seen = current
+        return self.store
+
+
+_READER: _Reader | None = None
+
+
+def start_reader(path: str, generation: Synchronized) -> None:
+    """Initialise a reader process (pebble's ``initializer``)."""
+    global _READER
+    # pebble stops a timed-out worker with SIGTERM and a Python handler, which cannot run while
+    # Oxigraph evaluates (the GIL is held), so it would wait 3 s before SIGKILL; die at once instead.
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    _READER = _Reader(path, generation)
+
+
+def _store() -> ox.Store:
+    if _READER is None:
+        raise EndpointError("worker process not initialised (start_reader was not run)")
+    return _READER.get()
+
+
+def run_query(task: QueryTask) -> Answer:
+    """Evaluate a query and serialise its answer in the negotiated media type."""
+    options: dict[str, object] = {}
+    if task.default_graphs:
+        options["default_graph"] = [ox.NamedNode(g) for g in task.default_graphs]
+    else:
+        options["use_default_graph_as_union"] = True
+    if task.named_graphs:
+        options["named_graphs"] = [ox.NamedNode(g) for g in task.named_graphs]
+    if task.bindings:
+        options["substitutions"] = {ox.Variable(name): ox.NamedNode(value) for name, value in task.bindings}
+    try:
+        result = _store().query(task.sparql, **options)
+    except SyntaxError as err:
+        raise EndpointError(f"the query is not valid SPARQL: {err}", HTTPStatus.BAD_REQUEST) from None
+    is_graph = isinstance(result, ox.QueryTriples)
+    media_type = task.graph_type if is_graph else task.results_type
+    offers = GRAPHS if is_graph else RESULTS
+    if media_type is None or offers.get(media_type) is None:
+        kind = "CONSTRUCT/DESCRIBE" if is_graph else "SELECT/ASK"
+        available = ", ".join(m for m, f in offers.items() if f is not None)
+        raise EndpointError(f"a {kind} answer is available as {available}; the request's Accept allows none",
+                            HTTPStatus.NOT_ACCEPTABLE)
+    out = _Bounded(task.max_bytes)
+    try:
+        result.serialize(out, format=offers[media_type])
+    except OSError as err:
+        raise EndpointError(f"evaluating the query failed: {err}") from None
+    return Answer(media_type, bytes(out.buffer), is_graph)
+
+
+def exists(iri: str) -> bool:
+    """True if some triple of any graph has ``iri`` as its subject or object."""
+    query = "ASK { { ?x ?p ?o } UNION { ?s ?q ?x } }"
+    return bool(_store().query(query, use_default_graph_as_union=True,
+                               substitutions={ox.Variable("x"): ox.NamedNode(iri)}))
+
+
+def list_graphs() -> list[tuple[str, str | None]]:
+    """The named graphs, each with the ``rdfs:label`` of the recording it holds (if it holds one)."""
+    query = (f"SELECT ?g (SAMPLE(?l) AS ?label) WHERE {{ GRAPH ?g {{ }} "
+             f"OPTIONAL {{ GRAPH ?g {{ ?g <{RDFS.label}> ?l }} }} }} GROUP BY ?g ORDER BY ?g")
+    return [(row["g"].value, row["label"].value if row["label"] else None) for row in _store().query(query)]
+
+
+def dump_graph(graph: str, media_type: str, max_bytes: int) -> Answer | None:
+    """A named graph serialised (Graph Store Protocol GET), or ``None`` if there is no such graph."""
+    store = _store()
+    node = ox.NamedNode(graph)
+    if not store.contains_named_graph(node):
+        return None
+    out = _Bounded(max_bytes)
+    store.dump(out, format=GRAPHS[media_type], from_graph=node)
+    return Answer(media_type, bytes(out.buffer), True)
+
+
+# -- writers: each opens the store read-write for one operation --------------------------------------
+
+def apply_update(path: str, sparql: str) -> None:
+    """Run a SPARQL update as one transaction."""
+    with GraphStore(path) as store:
+        try:
+            store.update(sparql)
+        except StoreError as err:
+            raise EndpointError(str(err), HTTPStatus.BAD_REQUEST) from None
+
+
+def store_graph(path: str, graph: str, body: bytes, media_type: str, replace: bool) -> bool:
+    """Put (``replace``) or add (merge) an RDF document into a named graph; True if the graph is new."""
+    syntax = GRAPHS[media_type]
+    try:
+        triples = ox.serialize((quad.triple for quad in ox.parse(body, format=syntax, base_iri=graph)),
+                               format=ox.RdfFormat.N_TRIPLES)
+    except SyntaxError as err:
+        raise EndpointError(f"the {syntax.name} document is not valid: {err}", HTTPStatus.BAD_REQUEST) from None
+    with GraphStore(path) as store:
+        created = not store.store.contains_named_graph(ox.NamedNode(graph))
+        if replace:
+            store.replace_graphs([GraphData(graph, triples)])
+        else:
+            store.update(f"INSERT DATA {{ GRAPH <{graph}> {{ {triples.decode()} }} }}")
+    return created
+
+
+def delete_graph(path: str, graph: str) -> bool:
+    """Remove a named graph; True if it existed."""
+    with GraphStore(path) as store:
+        existed = store.store.contains_named_graph(ox.NamedNode(graph))
+        if existed:
+            store.drop_graphs([graph])
+    return existed
