@@ -51,11 +51,20 @@ def test_wrong_format_is_one_line_and_exit_2(ntu_dir):
     assert len(result.stderr.strip().splitlines()) == 1
 
 
-def test_demo_shows_the_scene_and_its_story():
-    result = run_cli("demo", "--route", "around", "--cup", "empty")
+def test_demo_tells_the_story_and_flags_the_unsafe_passing_over():
+    result = run_cli("demo")
     assert result.returncode == 0, result.stderr
-    for text in ("Person1", "laptop", "reach_for", "passing_over", "put_down", "recipient=Person2"):
-        assert text in result.stdout
+    story = " ".join(result.stdout.split())
+    assert "Person1 reaches for the cup, picks up the cup" in story
+    assert "passes the cup over the laptop to Person2" in story and "Person2 puts the cup down on the table" in story
+    assert "unsafe passing-over: Person1 passes the cup over the laptop to Person2" in story
+
+
+@pytest.mark.parametrize(("route", "cup"), [("around", "full"), ("over", "empty")])
+def test_demo_no_unsafe_passing_over_unless_full_and_over(route, cup):
+    result = run_cli("demo", "--route", route, "--cup", cup)
+    assert result.returncode == 0, result.stderr
+    assert "no unsafe passing-over" in result.stdout and "Person2 reaches for the cup" in result.stdout
 
 
 @pytest.mark.parametrize("command", sorted(PENDING))

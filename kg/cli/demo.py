@@ -1,15 +1,56 @@
-"""``activitykg demo``: the paper's "pass a cup" scene, generated and described."""
+"""``activitykg demo``: the paper's "pass a cup" scene, end to end, told as the paper tells it.
+
+Generates the scene (:func:`grounding.scenes.pass_the_cup`), grounds it, derives its interactions
+and classifies them (:func:`kg.pipeline.build`), loads the graphs into a store (in memory unless
+``--store`` is given), and prints what the knowledge graph says happened — "Person1 reaches for the
+cup, picks up the cup, …" — next to the scene's ground truth, and whether the reasoner found an
+unsafe passing-over (a liquid-filled object carried over an electronic device).
+"""
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import Annotated, Optional
 
 import typer
 from rich.table import Table
 
+from grounding.errors import ConfigError
+from grounding.recording import Recording
 from grounding.scenes import pass_the_cup
-from kg.cli.common import console
-from kg.cli.info import show
+from kg import reasoner
+from kg.cli.common import console, open_store
+from kg.store import GraphStore, Store
+from ontology.namespaces import AKG, DUL, RDF, RDFS, SOMA, TASKS, inferred_graph
+
+_INTERACTIONS = f"""
+SELECT ?action ?label ?task ?agent ?begin ?end WHERE {{
+  ?action a <{DUL.Action}> ; <{RDFS.label}> ?label ; <{DUL.executesTask}>/<{RDF.type}> ?task ;
+      <{AKG.occursIn}>|<{AKG.occursAt}> ?time .
+  FILTER (STRSTARTS(STR(?task), "{AKG}"))
+  ?time <{SOMA.hasIntervalBegin}> ?begin ; <{SOMA.hasIntervalEnd}> ?end .
+  OPTIONAL {{ ?action <{SOMA.isPerformedBy}>/<{RDFS.label}> ?agent }}
+}} ORDER BY ?begin ?end ?label"""
+
+#: The interaction label of each task class (the ground truth's vocabulary).
+_LABEL_OF_TASK = {str(task): label for label, task in reversed(list(TASKS.items()))}
+
+
+def narrative(rows: list[tuple[str, str | None]]) -> str:
+    """The story of ``(label, agent)`` rows in time order: one sentence per run of one agent's actions.
+
+    ``[("Person1 reaches for the cup", "Person1"), ("Person1 picks up the cup", "Person1")]`` →
+    ``"Person1 reaches for the cup and picks up the cup."``
+    """
+    sentences: list[list[str]] = []
+    previous = None
+    for label, agent in rows:
+        if agent and agent == previous and label.startswith(agent + " "):
+            sentences[-1].append(label[len(agent) + 1:])
+        else:
+            sentences.append([label])
+        previous = agent
+    joined = (", ".join(parts[:-1]) + " and " + parts[-1] if len(parts) > 1 else parts[0] for parts in sentences)
+    return " ".join(sentence + "." for sentence in joined)
 
 
 def demo(
@@ -18,21 +59,69 @@ def demo(
     seed: Annotated[int, typer.Option(help="Seed of the scene's timing jitter and noise.")] = 0,
     noise: Annotated[float, typer.Option(help="Tracking noise, metres (standard deviation).")] = 0.0,
     drop: Annotated[float, typer.Option(help="Fraction of frames the sensor drops.")] = 0.0,
+    store: Annotated[Optional[str], typer.Option(
+        "--store", help="Also keep the graphs in this store (folder or SPARQL endpoint); default: in memory.")] = None,
+    reasoner_name: Annotated[str, typer.Option(
+        "--reasoner", help=f"Reasoner for the inferred graph: {', '.join(reasoner.REASONERS)}.")] = reasoner.DEFAULT,
 ) -> None:
-    """Generate the paper's scene and print its entities and ground-truth interactions."""
+    """Generate the paper's scene, build its knowledge graph and tell what happened in it."""
+    from kg.pipeline import Settings, build, load_into  # noqa: PLC0415 - heavy imports; --help stays fast
+
     if route not in ("over", "around") or cup not in ("full", "empty"):
-        raise typer.BadParameter("expected --route over|around and --cup full|empty")
-    rec = pass_the_cup(seed, route=route, cup=cup, noise=noise, drop=drop)
-    show(rec)
-    table = Table(title="ground-truth interactions", show_edge=False, header_style="bold")
-    for column in ("interaction", "from (s)", "to (s)", "actor", "object", "roles"):
-        table.add_column(column)
-    rate = rec.source.rate or 30.0
-    for seg in rec.ground_truth.segments:
-        roles = ", ".join(f"{k}={v}" for k, v in seg.roles.items())
-        table.add_row(seg.label, f"{seg.start_frame / rate:.2f}", f"{seg.end_frame / rate:.2f}", seg.actor or "",
-                      seg.object or "", roles)
+        raise ConfigError("expected --route over|around and --cup full|empty")
+    if reasoner_name not in reasoner.REASONERS:
+        raise ConfigError(f"--reasoner: {reasoner_name!r} is not one of {', '.join(reasoner.REASONERS)}")
+    recording = pass_the_cup(seed, route=route, cup=cup, noise=noise, drop=drop)
+    with console.status(f"building the knowledge graph of {recording.id} …"):
+        built = build(recording, Settings(reasoner=reasoner_name))
+    with (open_store(store) if store else GraphStore(None)) as target:
+        load_into(target, built)
+        report(target, built.graph, recording, seconds=sum(built.seconds.values()), fluents=built.fluents,
+               reasoned=reasoner_name != "none", variant=f"the cup is {cup}, carried {route} the laptop")
+
+
+def report(store: Store, graph: str, recording: Recording, *, seconds: float, fluents: int, reasoned: bool,
+           variant: str) -> None:
+    """Print the narrative, the interactions against the ground truth, and the unsafe passing-overs."""
+    rows = _distinct_actions(store.query(_INTERACTIONS, graphs=[graph]))
+    console.print(f"[bold]{recording.id}[/bold]: {len(recording.entities)} tracked entities, {recording.n_frames} "
+                  f"frames ({recording.duration:.1f} s); {fluents} fluents and {len(rows)} interactions in "
+                  f"{seconds:.1f} s")
+    console.print()
+    console.print(narrative([(r["label"].value, r["agent"].value if r["agent"] else None) for r in rows]),
+                  soft_wrap=True)
+    console.print()
+    table = Table(show_edge=False, header_style="bold", title="interactions (knowledge graph vs. ground truth)")
+    for column in ("interaction", "from (s)", "to (s)", "ground truth (s)"):
+        table.add_column(column, justify="left" if column == "interaction" else "right")
+    rate = recording.source.rate or 30.0
+    for r in rows:
+        begin, end = float(r["begin"].value), float(r["end"].value)
+        same = [s for s in recording.ground_truth.segments if s.label == _LABEL_OF_TASK.get(r["task"].value)]
+        closest = min(same, key=lambda s: abs(s.start_frame / rate - begin) + abs(s.end_frame / rate - end),
+                      default=None)
+        truth = f"{closest.start_frame / rate:.2f}–{closest.end_frame / rate:.2f}" if closest else "—"
+        table.add_row(r["label"].value, f"{begin:.2f}", f"{end:.2f}", truth)
     console.print(table)
+    if not reasoned:
+        console.print("(no reasoner: run with --reasoner to classify unsafe passing-overs)")
+        return
+    unsafe = list(store.query(f"SELECT ?label WHERE {{ GRAPH <{inferred_graph(graph)}> {{ ?a <{RDF.type}> "
+                              f"<{AKG.UnsafePassingOver}> }} GRAPH <{graph}> {{ ?a <{RDFS.label}> ?label }} }}"))
+    for r in unsafe:
+        console.print(f"[bold red]unsafe passing-over:[/bold red] {r['label'].value} — the cup is full of liquid "
+                      "and passes over the laptop")
+    if not unsafe:
+        console.print(f"no unsafe passing-over ({variant})")
+
+
+def _distinct_actions(solutions) -> list:
+    """One row per action (an action whose task has several akg classes, e.g. a pass that is also a
+    passing-over, is listed under its most specific one: the last in the ordered solutions)."""
+    by_action = {}
+    for row in solutions:
+        by_action[row["action"].value] = row
+    return sorted(by_action.values(), key=lambda r: (float(r["begin"].value), float(r["end"].value)))
 
 
 def register(app: typer.Typer) -> None:
