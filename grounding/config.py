@@ -256,16 +256,20 @@ def validate(config: GroundingConfig, source: str = "config") -> None:
 
 # --- TOML -----------------------------------------------------------------------------------------
 
-def load(path: str | Path) -> GroundingConfig:
-    """Read a TOML configuration file; unset keys keep their defaults."""
+def read_toml(path: str | Path, expected: str) -> dict[str, Any]:
+    """The tables of a TOML file; a missing or malformed file is a :class:`ConfigError` naming it and ``expected``."""
     path = Path(path)
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        return tomllib.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
-        raise ConfigError(f"{path}: does not exist (expected a TOML grounding configuration)") from None
+        raise ConfigError(f"{path}: does not exist (expected {expected})") from None
     except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
         raise ConfigError(f"{path}: is not valid TOML ({err})") from None
-    return from_mapping(data, str(path))
+
+
+def load(path: str | Path) -> GroundingConfig:
+    """Read a TOML configuration file; unset keys keep their defaults."""
+    return from_mapping(read_toml(path, "a TOML grounding configuration"), str(path))
 
 
 def from_mapping(data: Mapping[str, Any], source: str = "config") -> GroundingConfig:

@@ -20,6 +20,8 @@ from pathlib import Path
 from grounding.errors import ActivityKGError
 
 _HEADER = re.compile(r"^#\s*([a-z]+)\s*:\s*(.*?)\s*$")
+#: The prologue of a SPARQL text: whitespace, comments, ``PREFIX`` and ``BASE`` declarations (IRIs may hold ``#``).
+PROLOGUE = re.compile(r"(?:\s+|#[^\n]*|PREFIX\s+[^\s:]*:\s*<[^>]*>|BASE\s*<[^>]*>)*", re.IGNORECASE)
 
 
 class QueryError(ActivityKGError):
@@ -38,11 +40,14 @@ class NamedQuery:
     order: int = 0
 
     @property
+    def body(self) -> str:
+        """The text after its prologue (comments, ``PREFIX`` and ``BASE`` declarations)."""
+        return self.text[PROLOGUE.match(self.text).end():]
+
+    @property
     def is_update(self) -> bool:
         """True for SPARQL updates (rules), false for queries."""
-        body = re.sub(r"#[^\n]*", "", self.text)
-        body = re.sub(r"PREFIX\s+\S*\s*<[^>]*>|BASE\s+<[^>]*>", "", body, flags=re.IGNORECASE)
-        return re.match(r"\s*(INSERT|DELETE|WITH|LOAD|CLEAR|DROP|CREATE|ADD|MOVE|COPY)\b", body,
+        return re.match(r"(INSERT|DELETE|WITH|LOAD|CLEAR|DROP|CREATE|ADD|MOVE|COPY)\b", self.body,
                         re.IGNORECASE) is not None
 
 

@@ -27,7 +27,7 @@ from grounding.skeletons import JOINT_MODELS
 
 __all__ = [
     "AKG", "DCTERMS", "DEFAULT_BASE", "DUL", "GEO", "ONTOLOGY", "OWL", "PROV", "RDF", "RDFS", "SKOS", "SOMA",
-    "SD", "SOSA", "SSN", "TIME", "VANN", "XSD", "DUL_ONTOLOGY", "SOMA_HOME_ONTOLOGY", "SOMA_ONTOLOGY", "RecordingIRIs", "UnknownTerm", "calculus_term", "fluent_group",
+    "PREFIXES", "SD", "SOSA", "SSN", "TIME", "VANN", "XSD", "DUL_ONTOLOGY", "SOMA_HOME_ONTOLOGY", "SOMA_ONTOLOGY", "RecordingIRIs", "UnknownTerm", "calculus_term", "fluent_group",
     "checked_base", "inferred_graph", "joint_term", "module_iri", "relation_name", "relation_term", "version_iri",
 ]
 
@@ -380,6 +380,15 @@ class SD(DefinedNamespace):
     graph: URIRef
 
 
+#: Prefix names of the vocabularies the project uses: readable names in query results, and SPARQL
+#: that may use them without declaring them (``activitykg query``).
+PREFIXES: dict[str, str] = {
+    "akg": str(AKG), "dul": str(DUL), "soma": str(SOMA), "time": str(TIME), "geo": str(GEO), "prov": str(PROV),
+    "sosa": str(SOSA), "ssn": str(SSN), "skos": str(SKOS), "dcterms": str(DCTERMS), "rdf": str(RDF),
+    "rdfs": str(RDFS), "owl": str(OWL), "xsd": str(XSD),
+}
+
+
 def _family_relation(name: str) -> Relation:
     try:
         return catalogue_relation(name)
@@ -537,9 +546,9 @@ class RecordingIRIs:
         """The ``number``-th fluent (row of the fluent table): ``…/fluent/<n>``."""
         return URIRef(f"{self.recording}/fluent/{int(number)}")
 
-    def action(self, number: int) -> URIRef:
-        """The ``number``-th interaction: ``…/action/<n>``."""
-        return URIRef(f"{self.recording}/action/{int(number)}")
+    def action(self, name: str | int) -> URIRef:
+        """An interaction: ``…/action/<name>`` (the rules name it ``<label>-<digest of its grounding>``)."""
+        return URIRef(f"{self.recording}/action/{_segment(str(name))}")
 
     @staticmethod
     def interval(owner: URIRef) -> URIRef:

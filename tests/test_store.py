@@ -59,3 +59,11 @@ def test_drop_and_dump(store):
 def test_disk_store_persists(tmp_path):
     GraphStore(tmp_path / "s").replace_graphs([GraphData(G1, triples("a", 5))])
     assert GraphStore(tmp_path / "s", read_only=True).triples(G1) == 5
+
+
+def test_named_query_kind_survives_hash_iris_in_prefixes():
+    from kg.queries import parse
+
+    update = parse("# name: r\nPREFIX akg: <https://w3id.org/activitykg/ontology#>\nINSERT { ?a a akg:X } WHERE { ?a a akg:Y }")
+    query = parse("PREFIX akg: <https://w3id.org/activitykg/ontology#>\nSELECT * WHERE { ?a a akg:Y }")
+    assert update.is_update and not query.is_update and query.body.startswith("SELECT")

@@ -1,5 +1,72 @@
-"""``activitykg evaluate``: score detected interactions against a dataset's ground truth."""
+"""``activitykg evaluate DATASET_DIR --format kit``: score detected interactions against a dataset's ground truth.
 
-from kg.cli.common import pending
+Every recording below the folder is built into its knowledge graph (in worker processes), its
+interactions are mapped to the dataset's actions by ``kg/mappings/<format>.toml`` (or
+``--mapping FILE``) and scored per hand, frame by frame and segment by segment
+(:mod:`kg.evaluate`). Prints a table per action class and writes the whole evaluation as JSON
+with ``--out FILE``.
+"""
 
-register = pending("evaluate", "knowledge-graph issue")
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+from rich.table import Table
+
+from grounding.errors import RecordingError
+from grounding.readers import discover
+from kg.cli.common import RateOption, console, errors
+from kg.evaluate import Evaluation, evaluate_files, load_mapping, score
+
+
+def table(evaluation: Evaluation) -> Table:
+    """Per action class: frames, frame-level precision / recall / F1, segments and their F1 at IoU 0.5."""
+    out = Table(show_edge=False, header_style="bold")
+    for column in ("action", "frames", "predicted", "precision", "recall", "F1", "segments", "F1@50"):
+        out.add_column(column, justify="left" if column == "action" else "right")
+    for c in evaluation.classes:
+        out.add_row(c.action, str(c.support), str(c.predicted), f"{c.precision:.2f}", f"{c.recall:.2f}",
+                    f"{c.f1:.2f}", f"{c.segment_hits}/{c.segments}", f"{c.segment_f1:.2f}")
+    return out
+
+
+def evaluate_command(
+    dataset: Annotated[Path, typer.Argument(help="A folder of recordings with ground truth (e.g. KIT takes).")],
+    format: Annotated[str, typer.Option("--format", "-f", help="Recording format of the dataset (kit).")],
+    mapping: Annotated[Optional[Path], typer.Option(
+        "--mapping", help="TOML mapping of task classes to the dataset's actions (default: kg/mappings/FORMAT.toml).")
+    ] = None,
+    workers: Annotated[int, typer.Option(
+        "--workers", min=1, help="Worker processes (default: the number of cores).")] = os.cpu_count() or 1,
+    out: Annotated[Optional[Path], typer.Option("--out", help="Write the evaluation as JSON here.")] = None,
+    rate: RateOption = None,
+) -> None:
+    """Score the interactions found in every recording against its ground truth, per hand."""
+    chosen = load_mapping(mapping if mapping is not None else format)
+    paths = discover(dataset, format)
+    if not paths:
+        raise RecordingError(dataset, f"holds no {format} recordings")
+    options = {} if rate is None else {"rate": rate}
+    with Progress(TextColumn("evaluating"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.description}"),
+                  TimeElapsedColumn(), console=errors, transient=True) as bar:
+        task = bar.add_task("", total=len(paths))
+        takes = evaluate_files(paths, format, options, chosen, workers=workers,
+                               progress=lambda take: bar.update(task, advance=1, description=take.recording))
+    evaluation = score(takes, chosen)
+    console.print(f"[bold]{len(takes)} recordings[/bold], {evaluation.frames} hand-frames, mapping {chosen.source}",
+                  soft_wrap=True)
+    console.print(table(evaluation))
+    console.print(f"frame-level macro-F1 {evaluation.macro_f1:.3f} (over the classes of the ground truth), "
+                  f"accuracy {evaluation.accuracy:.3f}; segment F1@50 {evaluation.segment_f1:.3f}")
+    if out is not None:
+        out.write_text(evaluation.to_json(), encoding="utf-8")
+        console.print(f"→ {out}")
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``activitykg evaluate`` to the CLI."""
+    app.command("evaluate")(evaluate_command)

@@ -1,0 +1,323 @@
+"""Scoring detected interactions against a dataset's ground truth, hand by hand.
+
+Every recording is built into its knowledge graph (:func:`kg.pipeline.build`: ground, populate,
+rules), its interactions are read back with SPARQL, and each hand's frames get a predicted label:
+
+* an interaction's task class is scored as the dataset action that the mapping file says
+  (``kg/mappings/<dataset>.toml``: data, not code); classes it does not list are not scored;
+* **resolution**: where several scored interactions of one hand cover a frame, the one that began
+  last wins — the hand's current activity is the one it started most recently (a stir that starts
+  while the lift is still fading takes over) — and between two that began together, the shorter
+  (the more specific); a frame no interaction covers gets the mapping's ``unassigned`` label
+  (KIT: ``idle``).
+
+Against the ground truth's label of the same hand and frame this gives **frame-level** precision,
+recall and F1 per action class (frames of all hands and recordings pooled) and their macro
+average over the classes the ground truth holds; and **segment-level** F1 at a temporal IoU of at
+least 0.5 (Lea et al.'s F1@50 over maximal runs of one label: a predicted run is a hit when its
+IoU with a not yet matched true run of the same label, the one it overlaps most, reaches 0.5).
+"""
+
+from __future__ import annotations
+
+import json
+import multiprocessing
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from grounding.config import read_toml
+from grounding.errors import ActivityKGError, ConfigError
+from grounding.readers import kit, read
+from grounding.recording import Recording
+from kg.store import GraphStore
+from ontology.namespaces import AKG, DUL, RDF, RDFS, SOMA
+
+#: Where the mapping files live (shipped inside the kg package).
+MAPPINGS = Path(__file__).resolve().parent / "mappings"
+#: The action vocabulary of each dataset a mapping file may name.
+VOCABULARIES: dict[str, tuple[str, ...]] = {"kit": kit.ACTIONS}
+#: Temporal IoU at which a predicted segment matches a true one.
+SEGMENT_IOU = 0.5
+
+
+@dataclass(frozen=True)
+class Mapping:
+    """Which dataset action each task class is scored as, and the label of uncovered frames."""
+
+    dataset: str
+    actions: dict[str, str]  # task class IRI -> action
+    unassigned: str
+    source: str
+
+    def action(self, task_class: str) -> str | None:
+        """The action a task class is scored as, or None when it is not scored."""
+        return self.actions.get(task_class)
+
+
+def load_mapping(name_or_path: str | Path) -> Mapping:
+    """A mapping file: a dataset's name (``"kit"`` → ``kg/mappings/kit.toml``) or the path of a ``.toml`` file."""
+    path = Path(name_or_path)
+    if path.suffix != ".toml":
+        path = MAPPINGS / f"{name_or_path}.toml"
+        if not path.is_file():
+            known = ", ".join(sorted(p.stem for p in MAPPINGS.glob("*.toml")))
+            raise ConfigError(f"no mapping for dataset {name_or_path!r} (known: {known}; or give a .toml file)")
+    data = read_toml(path, "a TOML mapping of task classes to actions")
+    dataset = data.get("dataset")
+    if dataset not in VOCABULARIES:
+        raise ConfigError(f"{path}: dataset: is {dataset!r} (expected one of {', '.join(VOCABULARIES)})")
+    vocabulary = VOCABULARIES[dataset]
+
+    def checked_action(key: str, value: object) -> str:
+        if value not in vocabulary:
+            raise ConfigError(f"{path}: {key}: is {value!r} (expected a {dataset} action: {', '.join(vocabulary)})")
+        return str(value)
+
+    actions = data.get("actions")
+    if not isinstance(actions, dict) or not actions:
+        raise ConfigError(f"{path}: actions: missing (expected a table of \"akg:TaskClass\" = \"action\")")
+    classes: dict[str, str] = {}
+    for key, value in actions.items():
+        prefix, _, name = key.partition(":")
+        try:
+            if prefix != "akg":
+                raise AttributeError(name)
+            term = AKG[name]
+        except AttributeError:
+            raise ConfigError(f"{path}: actions.{key}: is not a task class of the ontology (expected akg:Name, "
+                              "e.g. akg:Pouring)") from None
+        classes[str(term)] = checked_action(f"actions.{key}", value)
+    unassigned = checked_action("unassigned", data.get("unassigned"))
+    return Mapping(dataset, classes, unassigned, str(path))
+
+
+@dataclass(frozen=True)
+class Detected:
+    """One scored interaction of a hand: its action label and frames (inclusive)."""
+
+    hand: str
+    action: str
+    start_frame: int
+    end_frame: int
+
+
+def detected(store: GraphStore, graph: str, mapping: Mapping) -> list[Detected]:
+    """The interactions of one recording graph that the mapping scores, with their hand (its name) and frames."""
+    rows = store.query(f"""
+        SELECT ?class ?hand ?first ?last WHERE {{
+          GRAPH <{graph}> {{
+            ?action <{RDF.type}> <{DUL.Action}> ; <{DUL.executesTask}> ?task ;
+                <{SOMA.involvesEffector}> ?effector ; <{AKG.occursIn}> ?interval .
+            ?task <{RDF.type}> ?class .
+            ?effector <{RDFS.label}> ?hand .
+            ?interval <{AKG.startFrame}> ?first ; <{AKG.endFrame}> ?last .
+          }}
+        }}""")
+    found = []
+    for row in rows:
+        action = mapping.action(row["class"].value)
+        if action is not None:
+            found.append(Detected(row["hand"].value, action, int(row["first"].value), int(row["last"].value)))
+    return sorted(found, key=lambda d: (d.hand, d.start_frame, d.end_frame, d.action))
+
+
+def predicted_labels(frames: np.ndarray, interactions: Iterable[Detected], unassigned: str) -> np.ndarray:
+    """``(T,)`` the label of each frame number of one hand under the resolution rule (see the module docstring)."""
+    labels = np.full(len(frames), unassigned, dtype=object)
+    # Paint the winners last: earliest start first, and between equal starts the longer first.
+    for d in sorted(interactions, key=lambda d: (d.start_frame, -(d.end_frame - d.start_frame))):
+        labels[(frames >= d.start_frame) & (frames <= d.end_frame)] = d.action
+    return labels
+
+
+def true_labels(recording: Recording) -> dict[str, np.ndarray]:
+    """Per hand of the ground truth, ``(T,)`` its label at each frame of the recording (``""`` where unlabelled)."""
+    truth: dict[str, np.ndarray] = {}
+    if recording.ground_truth is None:
+        return truth
+    for seg in recording.ground_truth.segments:
+        if seg.actor is None:
+            continue
+        labels = truth.setdefault(seg.actor, np.full(recording.n_frames, "", dtype=object))
+        labels[(recording.frames >= seg.start_frame) & (recording.frames <= seg.end_frame)] = seg.label
+    return truth
+
+
+@dataclass
+class HandLabels:
+    """True and predicted labels of one hand's frames (those the ground truth labels)."""
+
+    recording: str
+    hand: str
+    truth: list[str]
+    predicted: list[str]
+
+
+@dataclass
+class Take:
+    """What one recording contributes: its hands' labels, and the seconds its steps took."""
+
+    recording: str
+    hands: list[HandLabels]
+    interactions: int
+    seconds: dict[str, float] = field(default_factory=dict)
+
+
+def evaluate_recording(recording: Recording, mapping: Mapping) -> Take:
+    """Build one recording's knowledge graph (no reasoner) and label its hands' frames."""
+    from kg.pipeline import Settings, build  # noqa: PLC0415 - heavy imports; `activitykg --help` needs none
+
+    if recording.ground_truth is None or not recording.ground_truth.segments:
+        raise ActivityKGError(f"{recording.source.path or recording.id}: has no ground truth to evaluate against")
+    built = build(recording, Settings(reasoner="none"))
+    store = GraphStore(None)
+    store.replace_graphs(built.graphs[:1])
+    found = detected(store, built.graph, mapping)
+    hands = []
+    for hand, truth in true_labels(recording).items():
+        predicted = predicted_labels(recording.frames, [d for d in found if d.hand == hand], mapping.unassigned)
+        labelled = truth != ""
+        hands.append(HandLabels(recording.id, hand, truth[labelled].tolist(), predicted[labelled].tolist()))
+    return Take(recording.id, hands, len(found), dict(built.seconds))
+
+
+def evaluate_file(path: Path, format: str | None, options: dict[str, object], mapping: Mapping) -> Take:
+    """Read one recording and :func:`evaluate_recording` it (the unit of work of a worker process)."""
+    return evaluate_recording(read(path, format, **options), mapping)
+
+
+def evaluate_files(paths: Sequence[Path], format: str | None, options: dict[str, object], mapping: Mapping, *,
+                   workers: int, progress: Callable[[Take], None] | None = None) -> list[Take]:
+    """Evaluate recordings in ``workers`` processes; the takes in the order of ``paths``."""
+    done: dict[Path, Take] = {}
+    if workers <= 1 or len(paths) <= 1:
+        for path in paths:
+            done[path] = evaluate_file(path, format, options, mapping)
+            if progress:
+                progress(done[path])
+    else:
+        # A fresh interpreter per worker (spawn): nothing of the parent's state is shared by accident.
+        context = multiprocessing.get_context("spawn")
+        with ProcessPoolExecutor(max_workers=min(workers, len(paths)), mp_context=context) as pool:
+            futures = {pool.submit(evaluate_file, path, format, options, mapping): path for path in paths}
+            for future in as_completed(futures):
+                done[futures[future]] = future.result()
+                if progress:
+                    progress(done[futures[future]])
+    return [done[path] for path in paths]
+
+
+# -- scores --------------------------------------------------------------------------------------------
+
+@dataclass
+class ClassScore:
+    """Frame- and segment-level scores of one action class."""
+
+    action: str
+    support: int          # true frames
+    predicted: int        # predicted frames
+    precision: float
+    recall: float
+    f1: float
+    segments: int         # true segments
+    segment_hits: int     # predicted segments matching a true one at IoU >= SEGMENT_IOU
+    predicted_segments: int
+    segment_f1: float
+
+
+@dataclass
+class Evaluation:
+    """Scores over every hand of every recording, per class and overall."""
+
+    mapping: str
+    recordings: list[str]
+    frames: int
+    classes: list[ClassScore]
+    macro_f1: float          # frame-level, over the classes the ground truth holds
+    accuracy: float          # frame-level
+    segment_f1: float        # F1@50 over all classes
+    seconds: dict[str, float] = field(default_factory=dict)
+
+    def to_json(self) -> str:
+        """The evaluation as JSON (what ``--out FILE`` writes)."""
+        return json.dumps(asdict(self), indent=2)
+
+
+def _f1(precision: float, recall: float) -> float:
+    return 2 * precision * recall / (precision + recall) if precision + recall else 0.0
+
+
+def runs(labels: Sequence[str]) -> list[tuple[str, int, int]]:
+    """Maximal runs of one label: ``(label, first, last)`` positions, inclusive."""
+    out: list[tuple[str, int, int]] = []
+    for i, label in enumerate(labels):
+        if out and out[-1][0] == label and out[-1][2] == i - 1:
+            out[-1] = (label, out[-1][1], i)
+        else:
+            out.append((label, i, i))
+    return out
+
+
+def segment_hits(truth: Sequence[str], predicted: Sequence[str], iou: float = SEGMENT_IOU) -> dict[str, int]:
+    """Per label, how many predicted runs match a true run of that label (each true run matched once)."""
+    true_runs = runs(truth)
+    used = [False] * len(true_runs)
+    hits: dict[str, int] = {}
+    for label, first, last in runs(predicted):
+        best, best_iou = -1, 0.0
+        for k, (true_label, t_first, t_last) in enumerate(true_runs):
+            if true_label != label or t_last < first or t_first > last:
+                continue
+            overlap = min(last, t_last) - max(first, t_first) + 1
+            value = overlap / (max(last, t_last) - min(first, t_first) + 1)
+            if value > best_iou:
+                best, best_iou = k, value
+        if best >= 0 and best_iou >= iou and not used[best]:
+            used[best] = True
+            hits[label] = hits.get(label, 0) + 1
+    return hits
+
+
+def score(takes: Sequence[Take], mapping: Mapping) -> Evaluation:
+    """Frame-level and segment-level scores of the takes' hands."""
+    hands = [h for take in takes for h in take.hands]
+    truth = np.array([x for h in hands for x in h.truth], dtype=object)
+    predicted = np.array([x for h in hands for x in h.predicted], dtype=object)
+    true_segments: dict[str, int] = {}
+    predicted_segments: dict[str, int] = {}
+    hits: dict[str, int] = {}
+    for h in hands:
+        for source, counts in ((h.truth, true_segments), (h.predicted, predicted_segments)):
+            for label, _, _ in runs(source):
+                counts[label] = counts.get(label, 0) + 1
+        for label, n in segment_hits(h.truth, h.predicted).items():
+            hits[label] = hits.get(label, 0) + n
+    seen = set(truth) | set(predicted)
+    vocabulary = VOCABULARIES[mapping.dataset]
+    order = [a for a in vocabulary if a in seen] + sorted(seen - set(vocabulary))
+    classes = []
+    for action in order:
+        tp = int(np.sum((truth == action) & (predicted == action)))
+        support, guessed = int(np.sum(truth == action)), int(np.sum(predicted == action))
+        precision = tp / guessed if guessed else 0.0
+        recall = tp / support if support else 0.0
+        n_true, n_pred, n_hit = true_segments.get(action, 0), predicted_segments.get(action, 0), hits.get(action, 0)
+        seg_f1 = 2 * n_hit / (n_true + n_pred) if n_true + n_pred else 0.0
+        classes.append(ClassScore(action, support, guessed, precision, recall, _f1(precision, recall), n_true,
+                                  n_hit, n_pred, seg_f1))
+    in_truth = [c for c in classes if c.support]
+    all_true, all_pred = sum(true_segments.values()), sum(predicted_segments.values())
+    seconds: dict[str, float] = {}
+    for take in takes:
+        for step, value in take.seconds.items():
+            seconds[step] = seconds.get(step, 0.0) + value
+    return Evaluation(
+        mapping.source, [t.recording for t in takes], len(truth), classes,
+        float(np.mean([c.f1 for c in in_truth])) if in_truth else 0.0,
+        float(np.mean(truth == predicted)) if len(truth) else 0.0,
+        2 * sum(hits.values()) / (all_true + all_pred) if all_true + all_pred else 0.0,
+        seconds)
