@@ -17,11 +17,19 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import pyoxigraph as ox
+
 from grounding.errors import ActivityKGError
+from ontology.namespaces import PREFIXES, XSD
 
 _HEADER = re.compile(r"^#\s*([a-z]+)\s*:\s*(.*?)\s*$")
 #: The prologue of a SPARQL text: whitespace, comments, ``PREFIX`` and ``BASE`` declarations (IRIs may hold ``#``).
 PROLOGUE = re.compile(r"(?:\s+|#[^\n]*|PREFIX\s+[^\s:]*:\s*<[^>]*>|BASE\s*<[^>]*>)*", re.IGNORECASE)
+
+
+#: A number as SPARQL writes one (integer, decimal or double).
+NUMBER = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")
+_ROUNDED = {str(XSD.double), str(XSD.float), str(XSD.decimal)}
 
 
 class QueryError(ActivityKGError):
@@ -115,3 +123,21 @@ def resolve(name_or_file: str, stdin_text: str | None = None) -> NamedQuery:
     if name_or_file not in known:
         raise QueryError(f"no named query {name_or_file!r} (known: {', '.join(known) or 'none'})")
     return known[name_or_file]
+
+
+def readable(term: ox.NamedNode | ox.BlankNode | ox.Literal | ox.Triple | None) -> str:
+    """A term as a table shows it: a prefixed name for the project's vocabularies, the IRI otherwise;
+    a literal's value (numbers with fractions rounded to milliseconds); nothing for unbound."""
+    if term is None:
+        return ""
+    if isinstance(term, ox.NamedNode):
+        for prefix, namespace in PREFIXES.items():
+            local = term.value.removeprefix(namespace)
+            if local != term.value and re.fullmatch(r"[\w.-]*", local):
+                return f"{prefix}:{local}"
+        return term.value
+    if isinstance(term, ox.Literal) and term.datatype.value in _ROUNDED and NUMBER.fullmatch(term.value):
+        return f"{round(float(term.value), 3) + 0.0:.3f}".rstrip("0").rstrip(".")  # + 0.0: no "-0"
+    if isinstance(term, ox.Literal):
+        return term.value
+    return str(term)

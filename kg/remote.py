@@ -143,11 +143,19 @@ class RemoteStore:
             self.update(" ; ".join(f"DROP SILENT GRAPH <{g}>" for g in graphs))
 
     def query(self, sparql: str, *, graphs: list[str] | None = None,
-              functions: Mapping[ox.NamedNode, object] | None = None) -> ox.QuerySolutions | list[ox.Triple] | bool:
+              functions: Mapping[ox.NamedNode, object] | None = None,
+              substitutions: Mapping[str, ox.NamedNode | ox.Literal] | None = None,
+              prefixes: Mapping[str, str] | None = None) -> ox.QuerySolutions | list[ox.Triple] | bool:
         """Run a SPARQL query. Without ``graphs`` the default graph is the union of all named graphs;
-        with them, it is their union (``GRAPH`` patterns see every named graph either way)."""
+        with them, it is their union (``GRAPH`` patterns see every named graph either way).
+        ``prefixes`` are declared before the text (a declaration in the text wins); the SPARQL
+        protocol has no substitutions."""
         if functions:
             raise StoreError("custom SPARQL functions run only in the embedded store, not through a SPARQL endpoint")
+        if substitutions:
+            raise StoreError("query parameters are substituted only in the embedded store, not through a SPARQL "
+                             "endpoint: write the values into the query")
+        sparql = "".join(f"PREFIX {name}: <{iri}>\n" for name, iri in (prefixes or {}).items()) + sparql
         every = self.graphs()
         form = {"query": sparql, "default-graph-uri": every if graphs is None else graphs, "named-graph-uri": every}
         response = self._send("POST", self.query_url, "query", data=form, headers={"Accept": _QUERY_ACCEPT})

@@ -54,7 +54,9 @@ class Store(Protocol):
     def replace_graphs(self, data: Iterable[GraphData]) -> None: ...
     def drop_graphs(self, graphs: Iterable[str]) -> None: ...
     def query(self, sparql: str, *, graphs: list[str] | None = None,
-              functions: Mapping[ox.NamedNode, object] | None = None) -> ox.QuerySolutions | ox.QueryTriples | bool: ...
+              functions: Mapping[ox.NamedNode, object] | None = None,
+              substitutions: Mapping[str, ox.NamedNode | ox.Literal] | None = None,
+              prefixes: Mapping[str, str] | None = None) -> ox.QuerySolutions | ox.QueryTriples | bool: ...
     def update(self, sparql: str, *, functions: Mapping[ox.NamedNode, object] | None = None) -> None: ...
     def dump(self, graph: str, format: ox.RdfFormat = ox.RdfFormat.N_TRIPLES) -> bytes: ...
 
@@ -137,16 +139,27 @@ class GraphStore:
             self.store.update(" ; ".join(f"DROP SILENT GRAPH <{g}>" for g in graphs))
 
     def query(self, sparql: str, *, graphs: list[str] | None = None,
-              functions: Mapping[ox.NamedNode, object] | None = None) -> ox.QuerySolutions | ox.QueryTriples | bool:
+              functions: Mapping[ox.NamedNode, object] | None = None,
+              substitutions: Mapping[str, ox.NamedNode | ox.Literal] | None = None,
+              prefixes: Mapping[str, str] | None = None) -> ox.QuerySolutions | ox.QueryTriples | bool:
         """Run a SPARQL query. Without ``graphs`` the default graph is the union of all graphs;
-        with them, it is their union (``GRAPH`` patterns see every named graph either way)."""
+        with them, it is their union (``GRAPH`` patterns see every named graph either way).
+
+        ``substitutions`` give variables (by name) their values before the query runs, as if the
+        text had them in their place (pyoxigraph's SEP-0007 substitution; a SELECT must select
+        each of them); ``prefixes`` are prefixes the text may use without declaring them.
+        """
+        values = {ox.Variable(name): term for name, term in (substitutions or {}).items()}
         try:
             if graphs is None:
-                return self.store.query(sparql, use_default_graph_as_union=True, custom_functions=functions)
+                return self.store.query(sparql, use_default_graph_as_union=True, custom_functions=functions,
+                                        substitutions=values, prefixes=prefixes)
             return self.store.query(sparql, default_graph=[ox.NamedNode(g) for g in graphs],
-                                    custom_functions=functions)
+                                    custom_functions=functions, substitutions=values, prefixes=prefixes)
         except SyntaxError as err:
             raise StoreError(f"the query is not valid SPARQL: {err}") from None
+        except RuntimeError as err:  # pyoxigraph's answer to a substitution the query cannot take
+            raise StoreError(f"the query cannot take these parameters: {err}") from None
 
     def update(self, sparql: str, *, functions: Mapping[ox.NamedNode, object] | None = None) -> None:
         """Run a SPARQL update as one transaction."""

@@ -4,13 +4,18 @@ Consistency and unsatisfiable classes run HermiT's command line on an N-Triples 
 action asked for (``-k`` or ``-U``): owlready2's ``sync_reasoner`` always classifies everything,
 which takes minutes for DUL + SOMA. HermiT refuses literals outside the OWL 2 datatype map (such as
 GeoSPARQL's ``geo:wktLiteral`` of keyframe geometries) unless told to ignore them, so every run
-passes ``--ignoreUnsupportedDatatypes``: those literals then take no part in reasoning. :func:`inferred_types` goes through owlready2 and returns, for
-each individual, the named classes HermiT infers for it. :func:`soma` reads DUL, SOMA and SOMA-HOME
-from the shared folder (``grounding.datasets``).
+passes ``--ignoreUnsupportedDatatypes``: those literals then take no part in reasoning.
+:func:`realised_types` (and :func:`inferred_types` on an rdflib graph) classifies and realises
+(``-c -I``) and returns, for each individual, the named classes HermiT infers for it: owlready2's
+``sync_reasoner`` runs the same command but leaves its input file in the temporary folder when
+HermiT fails, and loading a recording into an owlready2 world first costs seconds. Every run here
+writes its input into a temporary folder that is removed however the run ends. :func:`soma` reads
+DUL, SOMA and SOMA-HOME from the shared folder (``grounding.datasets``).
 """
 
 from __future__ import annotations
 
+import re
 import shutil
 import subprocess
 import tempfile
@@ -45,13 +50,13 @@ def soma(files: tuple[str, ...] = SOMA_FILES) -> Graph:
     return graph
 
 
-def _write_ntriples(graph: Graph, path: Path) -> None:
-    """Write the graph without ``owl:imports``: HermiT and owlready2 would fetch imports from the web,
-    and everything they need is in the graph."""
+def _ntriples(graph: Graph) -> bytes:
+    """The graph as N-Triples without ``owl:imports``: HermiT would fetch imports from the web, and
+    everything it needs is in the graph."""
     without_imports = Graph()
     without_imports += graph
     without_imports.remove((None, OWL.imports, None))
-    without_imports.serialize(path, format="nt", encoding="utf-8")
+    return without_imports.serialize(format="nt", encoding="utf-8")
 
 
 def _failure(result: subprocess.CompletedProcess) -> ReasonerError:
@@ -59,13 +64,14 @@ def _failure(result: subprocess.CompletedProcess) -> ReasonerError:
     return ReasonerError(f"HermiT failed: {lines[-1] if lines else f'exit status {result.returncode}'}")
 
 
-def _hermit(graph: Graph, *action: str) -> subprocess.CompletedProcess:
+def _hermit(ntriples: bytes, *action: str) -> subprocess.CompletedProcess:
+    """Run HermiT's command line on N-Triples (without ``owl:imports``) with the given action options."""
     java = shutil.which(owlready2.JAVA_EXE) or shutil.which("java")
     if java is None:
         raise ReasonerError("HermiT needs Java: no 'java' on PATH (install a JRE 11 or newer)")
     with tempfile.TemporaryDirectory(prefix="activitykg-hermit-") as tmp:
         path = Path(tmp) / "input.nt"
-        _write_ntriples(graph, path)
+        path.write_bytes(ntriples)
         command = [java, f"-Xmx{JAVA_MEMORY}M", "-cp", f"{_HERMIT}:{_HERMIT / 'HermiT.jar'}",
                    "org.semanticweb.HermiT.cli.CommandLine", "--ignoreUnsupportedDatatypes", *action, path.as_uri()]
         return subprocess.run(command, capture_output=True, text=True, check=False)
@@ -73,7 +79,7 @@ def _hermit(graph: Graph, *action: str) -> subprocess.CompletedProcess:
 
 def is_consistent(graph: Graph) -> bool:
     """True when HermiT finds the graph (an ontology with or without individuals) consistent."""
-    result = _hermit(graph, "-k")
+    result = _hermit(_ntriples(graph), "-k")
     if result.returncode == 0:
         return True
     if "InconsistentOntologyException" in result.stderr:
@@ -83,7 +89,7 @@ def is_consistent(graph: Graph) -> bool:
 
 def unsatisfiable_classes(graph: Graph) -> set[URIRef]:
     """The named classes HermiT finds equivalent to ``owl:Nothing`` (the graph must be consistent)."""
-    result = _hermit(graph, "-N", "-U")
+    result = _hermit(_ntriples(graph), "-N", "-U")
     if result.returncode != 0:
         raise _failure(result)
     # With -N the output is "Classes equivalent to '<owl:Nothing IRI>':" and then one full IRI per line.
@@ -96,43 +102,54 @@ def unsatisfiable_among(graph: Graph, classes: list[URIRef]) -> set[URIRef]:
 
     Cheaper than :func:`unsatisfiable_classes` when the graph holds a large ontology such as SOMA.
     """
-    result = _hermit(graph, *(f"--consistency=<{cls}>" for cls in classes))
+    result = _hermit(_ntriples(graph), *(f"--consistency=<{cls}>" for cls in classes))
     if result.returncode != 0:
         raise _failure(result)
     return {cls for cls in classes if f"<{cls}> is not satisfiable" in result.stdout}
 
 
-def inferred_types(graph: Graph) -> dict[URIRef, set[URIRef]]:
-    """For each named individual of the graph, every named class HermiT infers it to belong to.
+#: One line of HermiT's taxonomy output: ``SubClassOf( <a> <b> )``, ``EquivalentClasses( <a> <b> … )``,
+#: ``Type( <individual> <class> )`` (direct subclasses and direct types only).
+_TAXONOMY_LINE = re.compile(r"^(SubClassOf|EquivalentClasses|Type)\( ((?:<[^>]+> ?)+)\)$", re.MULTILINE)
 
-    Runs owlready2's ``sync_reasoner`` (HermiT, classifying and realising) in a world of its own.
+
+def realised_types(ntriples: bytes) -> dict[str, set[str]]:
+    """For each individual of an ontology with its ABox (N-Triples without ``owl:imports``), every
+    named class HermiT infers it to belong to (its asserted classes and their superclasses included,
+    ``owl:Thing`` not).
+
+    HermiT classifies and realises (``-c -I``) and prints direct superclasses and direct types;
+    the closure over that taxonomy is taken here.
     """
-    world = owlready2.World()
-    with tempfile.TemporaryDirectory(prefix="activitykg-owlready-") as tmp:
-        path = Path(tmp) / "input.nt"
-        _write_ntriples(graph, path)
-        world.get_ontology(path.as_uri()).load(format="ntriples")
-        try:
-            owlready2.sync_reasoner_hermit(world, infer_property_values=False, debug=0,
-                                           ignore_unsupported_datatypes=True)
-        except owlready2.OwlReadyInconsistentOntologyError:
-            raise ReasonerError("HermiT finds the data inconsistent with the ontology") from None
-    # Superclasses by subClassOf and equivalentClass (HermiT reports equivalences as the latter),
-    # closed here: owlready2's SPARQL has no alternative paths.
+    result = _hermit(ntriples, "-c", "-I")
+    if result.returncode != 0:
+        if "InconsistentOntologyException" in result.stderr:
+            raise ReasonerError("HermiT finds the data inconsistent with the ontology")
+        raise _failure(result)
     supers: dict[str, set[str]] = defaultdict(set)
-    for sub, sup in world.sparql("SELECT ?a ?b WHERE { ?a rdfs:subClassOf ?b . FILTER(isIRI(?b)) }"):
-        supers[sub.iri].add(sup.iri)
-    for one, other in world.sparql("SELECT ?a ?b WHERE { ?a owl:equivalentClass ?b . FILTER(isIRI(?b)) }"):
-        supers[one.iri].add(other.iri)
-        supers[other.iri].add(one.iri)
-    types: dict[URIRef, set[URIRef]] = defaultdict(set)
-    for individual, cls in world.sparql("SELECT ?i ?c WHERE { ?i a owl:NamedIndividual . ?i a ?c . "
-                                        "FILTER(isIRI(?c)) }"):
-        todo, seen = [cls.iri], set()
+    direct: dict[str, set[str]] = defaultdict(set)
+    for kind, terms in _TAXONOMY_LINE.findall(result.stdout):
+        iris = terms.strip()[1:-1].split("> <")
+        if kind == "Type":
+            direct[iris[0]].add(iris[1])
+        elif kind == "SubClassOf":
+            supers[iris[0]].add(iris[1])
+        else:  # equivalent classes are superclasses of each other
+            for one in iris:
+                supers[one].update(other for other in iris if other != one)
+    types: dict[str, set[str]] = {}
+    for individual, classes in direct.items():
+        todo, seen = list(classes), set()
         while todo:
-            iri = todo.pop()
-            if iri not in seen:
-                seen.add(iri)
-                todo.extend(supers[iri])
-        types[URIRef(individual.iri)] |= {URIRef(iri) for iri in seen}
-    return dict(types)
+            cls = todo.pop()
+            if cls not in seen:
+                seen.add(cls)
+                todo.extend(supers[cls])
+        types[individual] = seen - {str(OWL.Thing)}
+    return types
+
+
+def inferred_types(graph: Graph) -> dict[URIRef, set[URIRef]]:
+    """For each individual of the graph, every named class HermiT infers it to belong to (:func:`realised_types`)."""
+    return {URIRef(individual): {URIRef(cls) for cls in classes}
+            for individual, classes in realised_types(_ntriples(graph)).items()}

@@ -1,4 +1,4 @@
-"""The command line end to end: help, info on every dataset, the demo, commands not built yet."""
+"""The command line end to end: help, info on every dataset, the demo and its story, usage errors."""
 
 from __future__ import annotations
 
@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from kg.cli import PENDING, main
+from kg.cli import main
 
 COMMANDS = ("demo", "ground", "query", "export", "serve", "ontology", "evaluate", "info")
 
@@ -65,13 +65,6 @@ def test_demo_no_unsafe_passing_over_unless_full_and_over(route, cup):
     result = run_cli("demo", "--route", route, "--cup", cup)
     assert result.returncode == 0, result.stderr
     assert "no unsafe passing-over" in result.stdout and "Person2 reaches for the cup" in result.stdout
-
-
-@pytest.mark.parametrize("command", sorted(PENDING))
-def test_commands_not_built_yet_say_so(command, capsys):
-    with pytest.raises(SystemExit) as exited:
-        main([command, "anything"])
-    assert exited.value.code == 2 and "not built yet" in capsys.readouterr().err
 
 
 def test_usage_error_exits_2(capsys):

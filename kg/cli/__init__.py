@@ -12,7 +12,7 @@ import typer
 
 from grounding.errors import ActivityKGError
 from kg.cli import demo, evaluate, explain, export, ground, info, ontology, plot, query, reason, serve
-from kg.cli.common import PENDING, errors
+from kg.cli.common import errors
 
 app = typer.Typer(
     name="activitykg",
@@ -27,7 +27,7 @@ COMMANDS = (info, demo, ground, query, explain, evaluate, reason, ontology, expo
 for _module in COMMANDS:
     _module.register(app)
 
-__all__ = ["PENDING", "app", "main"]
+__all__ = ["app", "main"]
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated, Optional
 
@@ -59,21 +58,3 @@ def load_recording(path: Path, format: str | None, rate: float | None) -> Record
     """Read a recording with the options the user gave (only those the format takes)."""
     options = {} if rate is None else {"rate": rate}
     return read(path, format, **options)
-
-
-#: Commands whose implementation has not landed yet, and what will bring each.
-PENDING: dict[str, str] = {}
-
-
-def pending(command: str, what: str) -> Callable[[typer.Typer], None]:
-    """The ``register`` function of a command not built yet: it says so plainly and exits 2."""
-    PENDING[command] = what
-
-    def register(app: typer.Typer) -> None:
-        @app.command(command, help=f"(not built yet: {what})",
-                     context_settings={"allow_extra_args": True, "ignore_unknown_options": True})
-        def not_built_yet() -> None:
-            errors.print(f"activitykg {command}: not built yet ({what}).")
-            raise typer.Exit(code=2)
-
-    return register

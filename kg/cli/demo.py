@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from typing import Annotated, Optional
 
+import pyoxigraph as ox
 import typer
 from rich.table import Table
 
@@ -19,21 +20,9 @@ from grounding.recording import Recording
 from grounding.scenes import pass_the_cup
 from kg import reasoner
 from kg.cli.common import console, open_store
+from kg.queries import library, readable
 from kg.store import GraphStore, Store
-from ontology.namespaces import AKG, DUL, RDF, RDFS, SOMA, TASKS, inferred_graph
-
-_INTERACTIONS = f"""
-SELECT ?action ?label ?task ?agent ?begin ?end WHERE {{
-  ?action a <{DUL.Action}> ; <{RDFS.label}> ?label ; <{DUL.executesTask}>/<{RDF.type}> ?task ;
-      <{AKG.occursIn}>|<{AKG.occursAt}> ?time .
-  FILTER (STRSTARTS(STR(?task), "{AKG}"))
-  ?time <{SOMA.hasIntervalBegin}> ?begin ; <{SOMA.hasIntervalEnd}> ?end .
-  OPTIONAL {{ ?action <{SOMA.isPerformedBy}>/<{RDFS.label}> ?agent }}
-}} ORDER BY ?begin ?end ?label"""
-
-#: The interaction label of each task class (the ground truth's vocabulary).
-_LABEL_OF_TASK = {str(task): label for label, task in reversed(list(TASKS.items()))}
-
+from ontology.namespaces import AKG, ONTOLOGY, RDF, RDFS, TASKS, inferred_graph
 
 def narrative(rows: list[tuple[str, str | None]]) -> str:
     """The story of ``(label, agent)`` rows in time order: one sentence per run of one agent's actions.
@@ -83,25 +72,29 @@ def demo(
 def report(store: Store, graph: str, recording: Recording, *, seconds: float, fluents: int, reasoned: bool,
            variant: str) -> None:
     """Print the narrative, the interactions against the ground truth, and the unsafe passing-overs."""
-    rows = _distinct_actions(store.query(_INTERACTIONS, graphs=[graph]))
+    rows = list(store.query(library()["interactions"].text, graphs=[graph],
+                            substitutions={"recording": ox.Literal(recording.id)}))
     console.print(f"[bold]{recording.id}[/bold]: {len(recording.entities)} tracked entities, {recording.n_frames} "
                   f"frames ({recording.duration:.1f} s); {fluents} fluents and {len(rows)} interactions in "
                   f"{seconds:.1f} s")
     console.print()
-    console.print(narrative([(r["label"].value, r["agent"].value if r["agent"] else None) for r in rows]),
-                  soft_wrap=True)
+    console.print(narrative([(r["label"].value, r["agent"].value if r["agent"] else None) for r in rows
+                             if r["label"]]), soft_wrap=True)
     console.print()
     table = Table(show_edge=False, header_style="bold", title="interactions (knowledge graph vs. ground truth)")
     for column in ("interaction", "from (s)", "to (s)", "ground truth (s)"):
         table.add_column(column, justify="left" if column == "interaction" else "right")
     rate = recording.source.rate or 30.0
+    narrower = _narrower_tasks(store)
     for r in rows:
         begin, end = float(r["begin"].value), float(r["end"].value)
-        same = [s for s in recording.ground_truth.segments if s.label == _LABEL_OF_TASK.get(r["task"].value)]
+        # A ground-truth passing-over is a passing: compare with every segment of the task or a narrower one.
+        kinds = {r["task"].value} | narrower.get(r["task"].value, set())
+        same = [s for s in recording.ground_truth.segments if str(TASKS.get(s.label)) in kinds]
         closest = min(same, key=lambda s: abs(s.start_frame / rate - begin) + abs(s.end_frame / rate - end),
                       default=None)
         truth = f"{closest.start_frame / rate:.2f}–{closest.end_frame / rate:.2f}" if closest else "—"
-        table.add_row(r["label"].value, f"{begin:.2f}", f"{end:.2f}", truth)
+        table.add_row(r["label"].value if r["label"] else readable(r["task"]), f"{begin:.2f}", f"{end:.2f}", truth)
     console.print(table)
     if not reasoned:
         console.print("(no reasoner: run with --reasoner to classify unsafe passing-overs)")
@@ -115,13 +108,13 @@ def report(store: Store, graph: str, recording: Recording, *, seconds: float, fl
         console.print(f"no unsafe passing-over ({variant})")
 
 
-def _distinct_actions(solutions) -> list:
-    """One row per action (an action whose task has several akg classes, e.g. a pass that is also a
-    passing-over, is listed under its most specific one: the last in the ordered solutions)."""
-    by_action = {}
-    for row in solutions:
-        by_action[row["action"].value] = row
-    return sorted(by_action.values(), key=lambda r: (float(r["begin"].value), float(r["end"].value)))
+def _narrower_tasks(store: Store) -> dict[str, set[str]]:
+    """Task class → its subclasses, from the ontology's graph."""
+    found: dict[str, set[str]] = {}
+    for row in store.query(f"SELECT ?narrow ?broad WHERE {{ GRAPH <{ONTOLOGY}> {{ ?narrow <{RDFS.subClassOf}>+ ?broad "
+                           f"}} }}"):
+        found.setdefault(row["broad"].value, set()).add(row["narrow"].value)
+    return found
 
 
 def register(app: typer.Typer) -> None:
