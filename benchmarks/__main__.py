@@ -26,7 +26,7 @@ def main() -> int:
     unknown = sorted(set(args.only) - set(names))
     if unknown:
         parser.error(f"unknown benchmark(s) {', '.join(unknown)} (known: {', '.join(names)})")
-    console = Console()
+    console = Console(width=max(Console().width, 120))  # rows of figures read badly folded
     report = Report()
     for name in args.only or names:
         console.print(f"[bold]{name}[/bold] …")

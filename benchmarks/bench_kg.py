@@ -44,18 +44,20 @@ def run(report: Report) -> None:
                 raw.bulk_load(graph.ntriples, ox.RdfFormat.N_TRIPLES, to_graph=ox.NamedNode(graph.graph))
             totals["raw"] += time.perf_counter() - started
             triples += built.triples
-            report.add("kg", f"{recording.id}: triples", built.triples, "")
+            report.add("kg", f"{take.name}: triples of its graphs", built.triples, "")
         # Loading again replaces every graph: the transactional path of a store that already holds them.
+        rebuilt = [build(read(take), settings) for take in takes[:3]]
         started = time.perf_counter()
-        for take in takes[:3]:
-            load_into(store, build(read(take), settings))
+        for built in rebuilt:
+            load_into(store, built)
         replace = time.perf_counter() - started
+        replaced = sum(b.triples for b in rebuilt)
     n = len(takes)
     for step in ("read", "ground", "populate", "rules", "reasoner", "load"):
         report.add("kg", f"KIT per take: {step} ({settings.reasoner} reasoner)" if step == "reasoner"
                    else f"KIT per take: {step}", totals[step] / n, "s")
     report.add("kg", "KIT per take: all steps", sum(v for k, v in totals.items() if k != "raw") / n, "s")
-    report.add("kg", "load into a new graph", triples / totals["load"], "triples/s")
-    report.add("kg", "baseline: raw bulk_load of the same N-Triples", triples / totals["raw"], "triples/s")
-    report.add("kg", "load / raw bulk_load", totals["load"] / totals["raw"], "×")
-    report.add("kg", "replace 3 existing graphs (build + atomic replacement)", replace / 3, "s per take")
+    report.add("kg", "load_into new graphs (on disk)", triples / totals["load"], "triples/s")
+    report.add("kg", "baseline: pyoxigraph bulk_load of the same N-Triples", triples / totals["raw"], "triples/s")
+    report.add("kg", "load_into time / bulk_load time", totals["load"] / totals["raw"], "×")
+    report.add("kg", "load_into replacing existing graphs (one transaction)", replaced / replace, "triples/s")
