@@ -267,19 +267,27 @@ def read_toml(path: str | Path, expected: str) -> dict[str, Any]:
         raise ConfigError(f"{path}: is not valid TOML ({err})") from None
 
 
-def load(path: str | Path) -> GroundingConfig:
-    """Read a TOML configuration file; unset keys keep their defaults."""
-    return from_mapping(read_toml(path, "a TOML grounding configuration"), str(path))
+def load(path: str | Path, base: GroundingConfig | None = None) -> GroundingConfig:
+    """Read a TOML configuration file; unset keys keep their values in ``base`` (default: the library defaults)."""
+    return from_mapping(read_toml(path, "a TOML grounding configuration"), str(path), base)
 
 
-def from_mapping(data: Mapping[str, Any], source: str = "config") -> GroundingConfig:
-    """Build a configuration from nested mappings (parsed TOML); errors name ``source`` and the key."""
+def from_mapping(data: Mapping[str, Any], source: str = "config", base: GroundingConfig | None = None) -> GroundingConfig:
+    """Build a configuration from nested mappings (parsed TOML) over ``base``; errors name ``source`` and the key.
+
+    A table sets only the keys it names: the others keep ``base``'s values (the library defaults
+    when ``base`` is None), so a file changing one threshold changes nothing else.
+    """
     values = _convert(GroundingConfig, data, source, "")
     try:
-        config = GroundingConfig(**values)
+        if base is None:
+            return GroundingConfig(**values)
+        for key, value in values.items():
+            if dataclasses.is_dataclass(value):
+                values[key] = dataclasses.replace(getattr(base, key), **{k: getattr(value, k) for k in data[key]})
+        return dataclasses.replace(base, **values)
     except ConfigError as err:
         raise ConfigError(str(err).replace("config:", f"{source}:", 1)) from None
-    return config
 
 
 def replace(config: GroundingConfig, **changes: Any) -> GroundingConfig:

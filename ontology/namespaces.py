@@ -222,6 +222,14 @@ class AKG(DefinedNamespace):
     isObjectOf: URIRef
     holdsIn: URIRef
     holdsAt: URIRef
+    # fluents: qualitative constraints
+    QualitativeConstraint: URIRef
+    InferredConstraint: URIRef
+    constraintSubject: URIRef
+    constraintObject: URIRef
+    allowsRelation: URIRef
+    appliesIn: URIRef
+    appliesAt: URIRef
     # interactions
     InteractionTask: URIRef
     Interaction: URIRef
@@ -330,6 +338,7 @@ class DUL(DefinedNamespace):
     Region: URIRef
     Quality: URIRef
     Object: URIRef
+    Description: URIRef
     executesTask: URIRef
     isTaskOf: URIRef
     classifies: URIRef
@@ -502,6 +511,16 @@ def inferred_graph(graph: str) -> URIRef:
     return URIRef(f"{graph}/inferred")
 
 
+def asserted_graph(graph: str) -> URIRef:
+    """The graph of the constraints a user asserted about a graph: ``<graph>/asserted`` (kept when it is rebuilt)."""
+    return URIRef(f"{graph}/asserted")
+
+
+def closure_graph(graph: str) -> URIRef:
+    """The graph of what ``activitykg reason closure`` inferred from a graph's constraints: ``<graph>/closure``."""
+    return URIRef(f"{graph}/closure")
+
+
 class RecordingIRIs:
     """The IRIs of one recording's data: ``<base>recording/<id>`` and what lies below it.
 
@@ -525,6 +544,16 @@ class RecordingIRIs:
     def inferred(self) -> URIRef:
         """The named graph of what a reasoner inferred from the recording graph: ``…/inferred``."""
         return inferred_graph(self.recording)
+
+    @property
+    def asserted(self) -> URIRef:
+        """The named graph of the constraints ``activitykg reason assert`` added: ``…/asserted``."""
+        return asserted_graph(self.recording)
+
+    @property
+    def closure(self) -> URIRef:
+        """The named graph of the constraints ``activitykg reason closure`` inferred: ``…/closure``."""
+        return closure_graph(self.recording)
 
     def entity(self, entity_id: str) -> URIRef:
         """A tracked entity: ``…/entity/<id>``."""

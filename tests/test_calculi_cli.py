@@ -10,6 +10,8 @@ from pathlib import Path
 
 import pytest
 
+from kg.store import GraphStore
+
 
 WORDS = {"closure": ("not-closed", "closed"), "consistency": ("inconsistent", "consistent")}
 COLUMNS = {"closure": "gqr_pc(1=a-closed)", "consistency": "gqr_consistency(1=consistent)"}
@@ -71,9 +73,12 @@ def test_malformed_file_is_one_line_naming_file_and_line(tmp_path, cli):
 
 
 @pytest.mark.parametrize("command", ["consistency", "closure"])
-def test_graph_commands_say_they_are_not_built_yet(cli, command):
-    code, _, err = cli("reason", command, "--graph", "http://example.org/take1")
-    assert code == 2 and "not built yet" in err and "knowledge-graph" in err
+def test_graph_commands_name_a_missing_store_or_graph(cli, command, tmp_path):
+    code, _, err = cli("reason", command, "--graph", "http://example.org/take1", "--store", str(tmp_path / "none"))
+    assert code == 2 and err.count("\n") == 1 and "no store at" in err and not (tmp_path / "none").exists()
+    GraphStore(tmp_path / "kg").close()
+    code, _, err = cli("reason", command, "--graph", "http://example.org/take1", "--store", str(tmp_path / "kg"))
+    assert code == 2 and err.count("\n") == 1 and "no graph http://example.org/take1 in the store" in err
 
 
 def test_calculus_is_required_and_checked(tmp_path, cli):

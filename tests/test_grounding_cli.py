@@ -48,12 +48,23 @@ def test_kit_take_folder(cli, kit_takes_dir, tmp_path):
 def test_show_config_prints_loadable_toml(cli, tmp_path, fluents_only):
     """Fluent tables start from every family; the knowledge graph from what it holds by default."""
     only = ["--fluents-out", str(tmp_path / "f.csv")] if fluents_only else []
-    code, stdout, _ = cli("ground", "anything", "--show-config", "--families", "rcc8", *only)
-    assert code == 0
+    code, stdout, _ = cli("ground", "--show-config", "--families", "rcc8", *only)
+    assert code == 0 and "\n\n\n" not in stdout
     path = tmp_path / "g.toml"
     path.write_text(stdout)
     start = GroundingConfig() if fluents_only else KG_GROUNDING
     assert load(path) == replace(start, families=("rcc8",))
+    # A file over the mode's defaults changes only what it sets.
+    path.write_text("[fluents]\nmin_duration = 0.5\n")
+    code, stdout, _ = cli("ground", "--show-config", "--config", str(path), *only)
+    assert code == 0 and load(path, start).families == start.families
+    (tmp_path / "shown.toml").write_text(stdout)
+    assert load(tmp_path / "shown.toml") == load(path, start)
+
+
+def test_ground_without_a_recording_says_what_to_give(cli):
+    code, _, err = cli("ground")
+    assert code == 2 and err.count("\n") == 1 and "give a RECORDING" in err
 
 
 def test_config_file_is_used(cli, scene_file, tmp_path):

@@ -43,6 +43,16 @@ def test_partial_file_keeps_defaults(tmp_path):
     assert config.topology == Topology()
 
 
+def test_a_file_over_another_configuration_changes_only_what_it_sets(tmp_path):
+    base = GroundingConfig(families=("rcc8", "qdc"), pairs=(("hand", "object"),), topology=Topology(0.015, 0.03))
+    path = tmp_path / "g.toml"
+    path.write_text("[topology]\nrelease_tolerance = 0.04\n[fluents]\nmin_duration = 0.5\n")
+    config = cfg.load(path, base)
+    assert config.families == base.families and config.pairs == base.pairs
+    assert config.topology == Topology(0.015, 0.04) and config.fluents.min_duration == 0.5
+    assert config.motion == base.motion
+
+
 @pytest.mark.parametrize(("text", "message"), [
     ("famlies = []\n", r"g.toml: famlies: unknown key \(expected one of families,"),
     ("[motion]\nspeed = 'fast'\n", r"g.toml: motion.speed: is 'fast' \(expected a number\)"),

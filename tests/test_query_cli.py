@@ -173,6 +173,17 @@ def check_passed_over(cli, store, scene):
                      (SCENE, "cup", "laptop", "Person1", "Person2")}
 
 
+def check_constraints(cli, store, scene):
+    # The contents rule asserted that the full cup's liquid is inside it; closure places the liquid.
+    (found,) = rows(cli, store, "constraints", f"graph={scene.graph}")
+    assert (found["kind"], found["subject"], found["object"], set(found["relation"].split("|"))) == (
+        "asserted", "contents of cup", "cup", {"tpp", "ntpp"}) and "begin" not in found
+    assert cli("reason", "closure", "--graph", scene.graph, "--store", store)[0] == 0
+    inferred = rows(cli, store, "constraints", f"graph={scene.graph}/closure", "kind=inferred")
+    assert ("contents of cup", "dc", "laptop") in {(r["subject"], r["relation"], r["object"]) for r in inferred}
+    assert all(int(r["premises"]) >= 2 and float(r["begin"]) <= float(r["end"]) for r in inferred)
+
+
 def check_cup_over_laptop(cli, store, scene):
     assert ask(cli, store, "cup-over-laptop") is True
     assert ask(cli, store, "cup-over-laptop", "recording=pass-the-cup-empty-over") is True

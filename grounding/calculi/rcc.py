@@ -34,7 +34,7 @@ _RCC8_COMPOSITION = {
 }
 
 #: The RCC-5 base relation each RCC-8 base relation falls into.
-_RCC5_OF_RCC8 = {"dc": "dr", "ec": "dr", "po": "po", "eq": "eq", "tpp": "pp", "ntpp": "pp",
+RCC5_OF_RCC8 = {"dc": "dr", "ec": "dr", "po": "po", "eq": "eq", "tpp": "pp", "ntpp": "pp",
                  "tppi": "ppi", "ntppi": "ppi"}
 
 
@@ -53,6 +53,6 @@ def rcc5(fine: Calculus) -> Calculus:
     """RCC-5 as the coarsening of ``fine`` (RCC-8): ``R ∘ S`` is the RCC-5 image of the RCC-8 compositions' union."""
     coarse = family("rcc5").symbols
     # merge[a, A] is 1 when RCC-8 base relation a falls into RCC-5 base relation A: shape (8, 5)
-    merge = np.array([[_RCC5_OF_RCC8[a] == c for c in coarse] for a in fine.symbols], dtype=np.int64)
+    merge = np.array([[RCC5_OF_RCC8[a] == c for c in coarse] for a in fine.symbols], dtype=np.int64)
     table = np.einsum("abc,aA,bB,cC->ABC", fine.composition.astype(np.int64), merge, merge, merge) > 0
     return Calculus("rcc5", np.array(family("rcc5").converse_codes()), table)

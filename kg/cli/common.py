@@ -36,20 +36,20 @@ TOKEN_ENV = "ACTIVITYKG_TOKEN"
 
 StoreOption = Annotated[
     str,
-    typer.Option("--store", help="The knowledge-graph store: an Oxigraph folder (created when missing), or a "
+    typer.Option("--store", help="The knowledge-graph store: an Oxigraph folder (ground and demo create one), or a "
                  f"SPARQL 1.1 endpoint URL such as http://127.0.0.1:7878/ (bearer token from ${TOKEN_ENV})."),
 ]
 
 
-def open_store(location: str | Path, *, read_only: bool = False) -> Store:
+def open_store(location: str | Path, *, read_only: bool = False, existing: bool = False) -> Store:
     """The store at ``location``: a folder, or a SPARQL endpoint URL (:meth:`kg.remote.RemoteStore.from_url`).
 
-    Reading a folder that does not exist is an error naming the path.
+    Reading (or, with ``existing``, writing to) a folder that does not exist is an error naming the path.
     """
     if is_endpoint(str(location)):
         return RemoteStore.from_url(str(location), token=os.environ.get(TOKEN_ENV) or None)
     path = Path(location)
-    if read_only and not path.exists():
+    if (read_only or existing) and not path.exists():
         raise StoreError(f"no store at {path} (build one with `activitykg ground RECORDING --store {path}`)")
     return GraphStore(path, read_only=read_only)
 

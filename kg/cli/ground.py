@@ -52,7 +52,7 @@ def parse_pairs(text: str) -> tuple[tuple[str, str], ...]:
 def effective_config(config_file: Path | None, families: str | None, pairs: str | None,
                      default: GroundingConfig = GroundingConfig()) -> GroundingConfig:
     """The configuration from ``--config`` (or ``default``), with ``--families`` and ``--pairs`` applied."""
-    config = grounding_config.load(config_file) if config_file else default
+    config = grounding_config.load(config_file, default) if config_file else default
     changes: dict[str, object] = {}
     if families:
         changes["families"] = tuple(f.strip() for f in families.split(",") if f.strip())
@@ -77,7 +77,9 @@ def summary(table: FluentTable) -> Table:
 
 
 def ground_command(
-    recording: Annotated[Path, typer.Argument(help="Recording file, KIT take folder, or a folder of recordings.")],
+    recording: Annotated[Optional[Path], typer.Argument(
+        help="Recording file, KIT take folder, or a folder of recordings (not needed with --show-config).",
+        show_default=False)] = None,
     format: FormatOption = None,
     rate: RateOption = None,
     store: Annotated[Optional[str], typer.Option(
@@ -86,7 +88,7 @@ def ground_command(
     config_file: Annotated[Optional[Path], typer.Option(
         "--config", help="TOML grounding configuration (families, pairs, thresholds); see --show-config.")] = None,
     fluents_out: Annotated[Optional[Path], typer.Option(
-        "--fluents-out", help="Write the fluent table here (.csv, or .parquet with activitykg[parquet]).")] = None,
+        "--fluents-out", help="Write the fluent table here (.csv, or .parquet with activitykg\\[parquet]).")] = None,
     families: Annotated[Optional[str], typer.Option(
         "--families", help="Comma-separated relation families, e.g. rcc8,qdc,motion.")] = None,
     pairs: Annotated[Optional[str], typer.Option(
@@ -106,8 +108,10 @@ def ground_command(
     fluents_only = fluents_out is not None and store is None
     config = effective_config(config_file, families, pairs, GroundingConfig() if fluents_only else KG_GROUNDING)
     if show_config:
-        console.print(grounding_config.to_toml(config), markup=False, highlight=False)
+        print(grounding_config.to_toml(config), end="")  # not through rich: it would wrap long lines of TOML
         return
+    if recording is None:
+        raise ConfigError("give a RECORDING: a recording file, a KIT take folder or a folder of recordings")
     if fluents_out is not None and fluents_out.suffix not in FLUENT_SUFFIXES:
         raise ConfigError(f"--fluents-out: {fluents_out} has suffix {fluents_out.suffix!r} "
                           f"(expected {' or '.join(FLUENT_SUFFIXES)})")
