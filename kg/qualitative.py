@@ -8,9 +8,10 @@ intervals nothing was observed of. Both become :class:`Fact` s here; this module
 
 Spatial facts hold over time, so a graph has one RCC-8 network per *moment*: every begin or end
 time of a fact is one, and between two neighbouring moments only facts holding at both hold,
-so checking the moments checks every time. Moments with the same facts share one network
-(decided once). Temporal facts are timeless: one network per calculus, over the intervals (or
-points) the asserted constraints name — their relations to the rest are fixed by their times and
+so checking the moments checks every time. Moments whose networks say the same (the same
+constraints, from whichever fluents) share one decision. Temporal facts are timeless: one network
+per calculus, over the intervals (or points) the asserted constraints name and, for Allen's
+algebra, the graph's interactions. Relations to other intervals are fixed by their times and
 cannot make the network inconsistent (the point and interval algebras realise every consistent
 network by ordering new endpoints between given ones).
 """
