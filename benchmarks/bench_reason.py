@@ -5,16 +5,18 @@ object throughout (tangential or not), and the spoon apart from (or touching) it
 Reported per take: reading the facts from the store, checking consistency at every moment, and
 closing (deriving what follows). Baseline, same run: the same consistency check done the obvious
 way, one network per frame of the take (the frames at which some asserted constraint holds),
-without grouping frames into moments and moments into distinct networks.
+without grouping frames into moments and moments into distinct networks. Scaling: the first take's
+facts repeated back to back for an hour (120 ×), checked and closed, with peak memory.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import time
 
 import numpy as np
 
-from benchmarks.harness import Report
+from benchmarks.harness import Report, measure
 from grounding import datasets
 from grounding.calculi import calculus
 from grounding.calculi.consistency import consistency
@@ -55,6 +57,7 @@ def run(report: Report) -> None:
     takes = kit.find_takes(datasets.dataset(datasets.KIT_TAKES))
     seconds = {"read": 0.0, "check": 0.0, "close": 0.0, "per-frame": 0.0}
     moments = networks = derived = 0
+    first: list[qualitative.Fact] = []
     with GraphStore(None) as store:
         for take in takes:
             recording = read(take)
@@ -68,6 +71,7 @@ def run(report: Report) -> None:
             started = time.perf_counter()
             facts = constraints.read(store, graphs)
             seconds["read"] += time.perf_counter() - started
+            first = first or facts.spatial
             started = time.perf_counter()
             checked = qualitative.spatial(facts.spatial, derive=False)
             seconds["check"] += time.perf_counter() - started
@@ -88,3 +92,18 @@ def run(report: Report) -> None:
     report.add("reason", "KIT per take: derived relations", derived / n, "")
     report.add("reason", "baseline: consistency per frame, one network each", seconds["per-frame"] / n, "s")
     report.add("reason", "moments / per-frame time", seconds["check"] / seconds["per-frame"], "×")
+    _scaling(report, first)
+
+
+def _scaling(report: Report, facts: list[qualitative.Fact], copies: int = 120) -> None:
+    """One take's facts repeated ``copies`` times, one after the other (its static constraints once)."""
+    span = max(f.end for f in facts if f.timed) + 1.0
+    timed = [f for f in facts if f.timed]
+    hour = [dataclasses.replace(f, begin=f.begin + k * span, end=f.end + k * span) for k in range(copies)
+            for f in timed] + [f for f in facts if not f.timed]
+    checked = measure(lambda: qualitative.spatial(hour, derive=False), repeat=1)
+    closed = measure(lambda: qualitative.spatial(hour, derive=True), repeat=1)
+    label = f"take 0 × {copies} ({len(hour):,} facts, {checked.result.moments:,} moments)"
+    report.add("reason", f"{label}: consistency", checked.wall, "s", at_most=30.0)
+    report.add("reason", f"{label}: closure", closed.wall, "s", at_most=30.0)
+    report.add("reason", f"{label}: peak memory", max(checked.peak_mb, closed.peak_mb), "MB", at_most=1000.0)
