@@ -113,26 +113,39 @@ def relation_bits(term: str, where: str) -> tuple[str, int]:
     return network, named_calculus(network).relation(members)
 
 
-def _number(term: object | None) -> float | None:
-    return None if term is None else float(term.value)
+def _number(term: ox.Literal | None, where: str = "") -> float | None:
+    """Seconds as a float; a value that is no number is an error naming where it is."""
+    if term is None:
+        return None
+    try:
+        return float(term.value)
+    except (AttributeError, ValueError):
+        raise ConstraintError(f"{where or 'a time'}: {term} is not a number of seconds") from None
 
 
 def _asserted(store: Store, graphs: list[str]) -> list[tuple[str, Fact]]:
     """The asserted constraints of the graphs, each with the network it belongs to."""
-    found: dict[str, dict[str, object]] = defaultdict(lambda: {"relations": set()})
+    found: dict[str, dict[str, set]] = defaultdict(lambda: defaultdict(set))
     for row in store.query(_CONSTRAINTS, graphs=graphs, prefixes=PREFIXES):
         c = found[row["c"].value]
-        for key in ("s", "o", "when", "b", "e"):
+        for key in ("s", "o", "when", "b", "e", "r"):
             if row[key] is not None:
-                c[key] = row[key]
-        if row["r"] is not None:
-            c["relations"].add(row["r"].value)
+                c[key].add(row[key])
     facts = []
-    for name, c in sorted(found.items()):
+    for name, values in sorted(found.items()):
         where = f"constraint <{name}>"
+        c: dict[str, object] = {}
+        for key, prop in (("s", "akg:constraintSubject"), ("o", "akg:constraintObject"),
+                          ("when", "akg:appliesIn / akg:appliesAt"), ("b", "soma:hasIntervalBegin"),
+                          ("e", "soma:hasIntervalEnd")):
+            if len(values[key]) > 1:
+                raise ConstraintError(f"{where}: has {len(values[key])} values of {prop} (expected one)")
+            if values[key]:
+                (c[key],) = values[key]
         for key, prop in (("s", "akg:constraintSubject"), ("o", "akg:constraintObject")):
             if key not in c:
                 raise ConstraintError(f"{where}: has no {prop}")
+        c["relations"] = {r.value for r in values["r"]}
         if not c["relations"]:
             raise ConstraintError(f"{where}: has no akg:allowsRelation (give the relations that may hold)")
         parts = [relation_bits(r, where) for r in sorted(c["relations"])]
@@ -141,7 +154,7 @@ def _asserted(store: Store, graphs: list[str]) -> list[tuple[str, Fact]]:
             raise ConstraintError(f"{where}: mixes relations of {' and '.join(sorted(networks))}; "
                                   "one constraint allows relations of one calculus")
         (network,) = networks
-        begin, end = _number(c.get("b")), _number(c.get("e"))
+        begin, end = _number(c.get("b"), where), _number(c.get("e"), where)
         if network != SPATIAL and "when" in c:
             raise ConstraintError(f"{where}: a {network} constraint relates times and has no time of its own "
                                   "(drop akg:appliesIn / akg:appliesAt)")
@@ -178,10 +191,10 @@ def _times(store: Store, graphs: list[str], nodes: Iterable[str], network: str) 
     if not nodes:
         return times
     for row in store.query(_TIMES.format(nodes=" ".join(iri(n) for n in nodes)), graphs=graphs, prefixes=PREFIXES):
-        begin, end = _number(row["b"]), _number(row["e"])
+        node = row["node"].value
+        begin, end = _number(row["b"], f"<{node}>"), _number(row["e"], f"<{node}>")
         if begin is None and end is None:
             continue
-        node = row["node"].value
         if network == "point":
             if begin is not None and end is not None and begin != end:
                 raise ConstraintError(f"<{node}>: a point-algebra constraint names it, but it spans "

@@ -205,6 +205,11 @@ def test_relation_terms_map_to_bitsets_of_their_calculus():
      "needs soma:hasIntervalBegin ≤ soma:hasIntervalEnd"),
     ("<c> a akg:QualitativeConstraint ; akg:constraintSubject <a> ; akg:constraintObject <b> ; "
      "akg:allowsRelation time:intervalMeets ; akg:appliesAt <t> .", "has no time of its own"),
+    ("<c> a akg:QualitativeConstraint ; akg:constraintSubject <a>, <b> ; akg:constraintObject <b> ; "
+     "akg:allowsRelation akg:RCC8_dc .", "has 2 values of akg:constraintSubject (expected one)"),
+    ("<c> a akg:QualitativeConstraint ; akg:constraintSubject <a> ; akg:constraintObject <b> ; "
+     "akg:allowsRelation akg:RCC8_dc ; akg:appliesIn <t> . <t> soma:hasIntervalBegin 'soon' ; "
+     "soma:hasIntervalEnd 2.0e0 .", "is not a number of seconds"),
     ("<a> rdfs:label 'no constraint' .", "holds no akg:QualitativeConstraint"),
     ("<c> a akg:QualitativeConstraint ; akg:constraintSubject", "not valid Turtle"),
 ])
