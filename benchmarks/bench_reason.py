@@ -55,6 +55,9 @@ def _per_frame(facts: list[qualitative.Fact], rate: float) -> int:
 
 def run(report: Report) -> None:
     takes = kit.find_takes(datasets.dataset(datasets.KIT_TAKES))
+    warm_up = Network(calculus(qualitative.SPATIAL))  # the first decision loads the compiled kernel: not timed
+    warm_up.add("a", "b", "dc")
+    consistency(warm_up)
     seconds = {"read": 0.0, "check": 0.0, "close": 0.0, "per-frame": 0.0}
     moments = networks = derived = 0
     first: list[qualitative.Fact] = []
