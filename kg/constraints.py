@@ -88,11 +88,6 @@ class GraphFacts:
     times: dict[str, dict[str, Times]] = field(default_factory=lambda: {c: {} for c in TEMPORAL})
     frames: dict[float, int] = field(default_factory=dict)
 
-    @property
-    def asserted(self) -> int:
-        """Number of asserted constraints."""
-        return sum(f.asserted for f in self.spatial) + sum(len(v) for v in self.temporal.values())
-
 
 def relation_bits(term: str, where: str) -> tuple[str, int]:
     """The network (``rcc8``, ``allen``, ``point``) and bitset of a relation term a constraint allows."""

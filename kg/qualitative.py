@@ -202,9 +202,14 @@ def _runs(indices: Sequence[int]) -> list[tuple[int, int]]:
 CHUNK = 2048
 
 
+def _says(fact: Fact) -> tuple[str, str, int, bool]:
+    """What a fact says in a network, whichever fluent or constraint it comes from."""
+    return fact.source, fact.target, fact.relation, fact.asserted
+
+
 def _content(facts: Sequence[Fact], positions: np.ndarray) -> tuple:
-    """What a network says, whichever facts say it: its constraints in order (the facts' positions are sorted so)."""
-    return tuple((facts[i].source, facts[i].target, facts[i].relation, facts[i].asserted) for i in positions)
+    """What a network says: its facts' :func:`_says` in order (the facts' positions are sorted so)."""
+    return tuple(_says(facts[i]) for i in positions)
 
 
 def _networks(facts: Sequence[Fact], times: np.ndarray, checked: np.ndarray
@@ -216,8 +221,7 @@ def _networks(facts: Sequence[Fact], times: np.ndarray, checked: np.ndarray
     the facts overlapping it: time and memory grow with the recording's length, not its square.
     """
     begin, end = bounds(facts)
-    order = sorted(range(len(facts)), key=lambda i: (facts[i].source, facts[i].target, facts[i].relation,
-                                                     facts[i].asserted))
+    order = sorted(range(len(facts)), key=lambda i: _says(facts[i]))
     rank = np.empty(len(facts), dtype=np.int64)
     rank[order] = np.arange(len(facts))
     groups: dict[bytes, int] = {}

@@ -179,7 +179,8 @@ def test_an_interval_never_observed_is_placed_by_the_known_times_of_others():
 
 # -- RDF -----------------------------------------------------------------------------------------------
 
-GRAPH = str(RecordingIRIs("unit").graph)
+IRIS = RecordingIRIs("unit")
+GRAPH = str(IRIS.graph)
 
 
 def test_relation_terms_map_to_bitsets_of_their_calculus():
@@ -233,8 +234,8 @@ def test_constraints_and_fluents_are_read_from_the_union_of_graphs():
               f"<http://www.ease-crc.org/ont/SOMA.owl#hasIntervalEnd> 2.0e0 .")
     fluent_nt = ox.serialize(ox.parse(fluent, format=ox.RdfFormat.TURTLE), format=ox.RdfFormat.N_TRIPLES)
     with GraphStore(None) as store:
-        store.replace_graphs([GraphData(GRAPH, fluent_nt), GraphData(f"{GRAPH}/asserted", ntriples)])
-        facts = read(store, [GRAPH, f"{GRAPH}/asserted"])
+        store.replace_graphs([GraphData(GRAPH, fluent_nt), GraphData(str(IRIS.asserted), ntriples)])
+        facts = read(store, [GRAPH, str(IRIS.asserted)])
         assert sorted((f.asserted, f.evidence[0]) for f in facts.spatial) == [(False, f"{GRAPH}/fluent/0"),
                                                                              (True, f"{GRAPH}/c")]
         assert [f.asserted for f in read(store, [GRAPH]).spatial] == [False]
@@ -323,4 +324,4 @@ def test_derived_iris_are_stable_and_distinct():
                                                                            ("c1", "f1"), 0.0, 1.0))
     assert derived_iri(GRAPH, d) != derived_iri(GRAPH, qualitative.Derived("rcc8", "a", "b", rel("dc"),
                                                                            ("c1", "f1"), 0.0, 1.1))
-    assert derived_iri(GRAPH, d).startswith(f"{GRAPH}/closure/")
+    assert derived_iri(GRAPH, d).startswith(f"{IRIS.closure}/")
