@@ -272,6 +272,8 @@ FAMILIES: tuple[Family, ...] = (
         ("below", "above", (), "the first entity is entirely lower than the second"),
         ("over", "under", (), "the first entity is above the second and their footprints overlap"),
         ("under", "over", (), "the first entity is below the second and their footprints overlap"),
+        ("in-or-over", None, (), ("the first entity is in or over the second: their footprints meet and the first's "
+                                  "middle is higher than the second's (a whisk in a bowl, a bottle tipped over it)")),
     ]), tag="Vertical", label="vertical order", section="topology", steps=("vertical",)),
     Family("motion", "Dynamics: motion of one entity, and of a pair, over their space-time histories",
            derived=_derived("motion", 1, [
@@ -301,6 +303,8 @@ FAMILIES: tuple[Family, ...] = (
         ("parallel", "parallel", (), "both entities move in the same direction"),
         ("moving-together", "moving-together", (), "both entities move with the same velocity"),
         ("attached", "attached", (), "the entities move together while in contact"),
+        ("coupled", "coupled", (), ("the entities move as one (one carries the other): adjacent, at a steady "
+                                    "distance, travelling together")),
         ("passing-in-front", None, (), "the first entity passes in front of the second, seen from the observer"),
         ("passing-behind", None, (), "the first entity passes behind the second, seen from the observer"),
         ("merging", "merging", (), "the entities come into contact (their regions merge)"),

@@ -1,8 +1,11 @@
 """The grounding configuration: which relation families, which pairs, every threshold — typed, loadable from TOML.
 
 One :class:`GroundingConfig` holds everything :func:`activitykg.grounding.ground.ground` needs; its defaults
-are documented on each field and were tuned on the KIT Bimanual Actions takes
-(``../shared/data/kit_bimacs_zed``) and the generated "pass the cup" scene. Lengths are metres,
+are documented on each field and are one set for every sensor: they were chosen on the KIT
+Bimanual Actions takes of two sensors (``../shared/data/kit_bimacs_zed``, an RGB-D camera, and
+``../shared/data/kit_bimacs_optitrack``, motion capture) and the generated "pass the cup" scene,
+and what differs between recordings — their noise, what their boxes are — each recording measures
+of itself (:mod:`activitykg.grounding.calibration`), the reader infers its units and rate. Lengths are metres,
 speeds metres per second, angles degrees, durations seconds; for 2D recordings in pixels, lengths
 and speeds are scaled by ``regions.pixels_per_metre``.
 
@@ -24,10 +27,14 @@ file and the key), :func:`to_toml` writes a configuration back, e.g. to show the
 How the defaults were chosen:
 
 - contact (``topology``) and ``fluents.min_duration``: a grid over touch 0–4 cm, release and
-  minimum duration 0–0.3 s on the ten KIT takes; 1 cm / 2 cm / 0.2 s recall every hold, lift, stir
+  minimum duration 0–0.3 s on the ten ZED takes; 1 cm / 2 cm / 0.2 s recall every hold, lift, stir
   and pour of the ground truth with 98 % of its frames in contact and 84 % of contact frames
-  inside a manipulation (``tests/test_grounding_kit.py`` has the figures per take); larger
-  tolerances add contacts of hands resting beside the bowl, smaller ones split holds;
+  inside a manipulation (``tests/grounding/test_ground_kit.py`` has the figures per take); larger
+  tolerances add contacts of hands resting beside the bowl, smaller ones split holds. These are
+  the least tolerances: a noisier recording widens them (``noise_multiple``);
+- the tuning that matters across sensors, tuned on one set and scored on the other (both ways,
+  ``python -m benchmarks transfer``; ``docs/evaluation.md`` has the figures), left the defaults
+  within a point of the tuned optimum on each;
 - ``motion``: a 0.5 s window and 0.05 ± 0.02 m/s keep still objects still under 1 cm of tracking
   noise on the generated scene while approach, lift and put-down start within 0.2 s of its ground
   truth (``tests/test_grounding_scene.py``); shorter windows made the laptop and table "move";
@@ -68,11 +75,17 @@ class Regions:
 class Topology:
     """RCC-8 / RCC-5: when regions touch."""
 
-    #: Gap (m) up to which two regions count as touching (externally connected): sensor noise and
-    #: box looseness. Also the depth a region may poke into another and still only touch.
+    #: Least gap (m) up to which two regions count as touching (externally connected), whatever the
+    #: recording's noise: box looseness. Also the depth a region may poke into another and still only
+    #: touch. A noisier recording gets more (``noise_multiple``; :mod:`activitykg.grounding.calibration`).
     touch_tolerance: float = 0.01
-    #: Gap (m) above which touching regions count as disconnected again (hysteresis).
+    #: Gap (m) above which touching regions count as disconnected again (hysteresis); a recording whose
+    #: noise widens the touch tolerance keeps this band above it.
     release_tolerance: float = 0.02
+    #: Standard deviations of a recording's measured gap noise (two box faces, each with the noise of
+    #: boxes at rest) that touching allows for: 3 leaves about one frame in 400 of a touching pair
+    #: read apart by noise alone.
+    noise_multiple: float = 1.0
 
 
 @dataclass(frozen=True)
@@ -150,8 +163,18 @@ class Motion:
     cyclic_window: float = 1.0
     #: Path length over displacement above which a moving path is cyclic.
     cyclic_ratio: float = 2.5
+    #: Standard deviations of the speed that a recording's measured noise gives a still entity (the slope
+    #: noise of the smoothing fit, :mod:`activitykg.grounding.calibration`) that the still threshold
+    #: (``speed - speed_hysteresis``) keeps above. With 1, a generated scene with 1 cm of noise keeps
+    #: "moving" a quarter of a second after a hand stops; with 2 it does not.
+    noise_multiple: float = 2.0
     #: Length (s) of the events merging / splitting around the moment two regions meet / part.
     event_window: float = 0.2
+    #: Distance (m) two entities must travel together, at a steady distance from each other, to count as
+    #: coupled (one carrying the other): more than an object jostled in passing or a tracker's drift
+    #: (a bowl the hand stirs in wanders 2–5 cm in the ZED takes) and less than any lift (15–35 cm in
+    #: the KIT takes; ``grounding/relations/coupling.py``).
+    carry_distance: float = 0.1
 
 
 @dataclass(frozen=True)
@@ -224,12 +247,15 @@ def validate(config: GroundingConfig, source: str = "config") -> None:
         "motion.rotation_rate": config.motion.rotation_rate, "motion.parallel_angle": config.motion.parallel_angle,
         "motion.together_speed": config.motion.together_speed, "motion.cyclic_window": config.motion.cyclic_window,
         "motion.cyclic_ratio": config.motion.cyclic_ratio, "motion.event_window": config.motion.event_window,
+        "motion.carry_distance": config.motion.carry_distance,
     }
     for key, value in positive.items():
         if not value > 0:
             fail(key, f"is {value} (expected a positive number)")
     non_negative = {
-        "topology.touch_tolerance": config.topology.touch_tolerance, "distance.hysteresis": config.distance.hysteresis,
+        "topology.touch_tolerance": config.topology.touch_tolerance,
+        "topology.noise_multiple": config.topology.noise_multiple,
+        "motion.noise_multiple": config.motion.noise_multiple, "distance.hysteresis": config.distance.hysteresis,
         "size.hysteresis": config.size.hysteresis, "orientation.angle_tolerance": config.orientation.angle_tolerance,
         "fluents.min_duration": config.fluents.min_duration,
     }

@@ -25,6 +25,7 @@ import numpy as np
 from activitykg.errors import ConfigError
 from activitykg.families import FAMILIES, GROUNDED, UNKNOWN, family
 from activitykg.grounding.abstraction import abstract, length_scale
+from activitykg.grounding.calibration import Calibration, calibrate
 from activitykg.grounding.config import GroundingConfig
 from activitykg.grounding.fluents import FluentBuilder, FluentTable, debounce
 from activitykg.grounding.functions import rotation
@@ -41,7 +42,7 @@ from activitykg.grounding.geometry import (
 from activitykg.grounding.histories import Histories, PairGather
 from activitykg.grounding.pairs import select_pairs
 from activitykg.grounding.recording import Kind, Recording
-from activitykg.grounding.relations import motion, orientation, pair_motion, qtc, transitions, vertical
+from activitykg.grounding.relations import coupling, motion, orientation, pair_motion, qtc, transitions, vertical
 from activitykg.grounding.relations.block import block
 from activitykg.grounding.relations.block import combine as combine_axes
 from activitykg.grounding.relations.codes import converse, holds, rcc5_from_rcc8
@@ -101,13 +102,15 @@ class _Thresholds:
     approach: float
     approach_margin: float
     together: float
+    carry: float
 
     @staticmethod
-    def of(config: GroundingConfig, scale: float) -> _Thresholds:
-        m, d, t = config.motion, config.distance, config.topology
-        return _Thresholds(t.touch_tolerance * scale, t.release_tolerance * scale, d.adjacent * scale,
-                           d.far * scale, d.hysteresis * scale, m.speed * scale, m.speed_hysteresis * scale,
-                           m.approach_speed * scale, m.approach_hysteresis * scale, m.together_speed * scale)
+    def of(config: GroundingConfig, scale: float, calibration: Calibration) -> _Thresholds:
+        m, d = config.motion, config.distance
+        return _Thresholds(calibration.touch, calibration.release, d.adjacent * scale,
+                           d.far * scale, d.hysteresis * scale, calibration.speed, m.speed_hysteresis * scale,
+                           m.approach_speed * scale, m.approach_hysteresis * scale, m.together_speed * scale,
+                           m.carry_distance * scale)
 
 
 @dataclass(frozen=True, eq=False)
@@ -128,11 +131,13 @@ def ground(recording: Recording, config: GroundingConfig | None = None, *, progr
 
 
 def ground_histories(h: Histories, config: GroundingConfig, *, progress: Progress | None = None,
-                     source: str | None = None) -> FluentTable:
-    """The fluent table of space-time histories (see :func:`ground`)."""
+                     source: str | None = None, calibration: Calibration | None = None) -> FluentTable:
+    """The fluent table of space-time histories (see :func:`ground`); contact tolerances from ``calibration``
+    (:func:`activitykg.grounding.calibration.calibrate` of the histories when None)."""
     families = families_for(config, h.space.dims)
     wanted = _wanted(config, families)
-    limits = _Thresholds.of(config, length_scale(h.space, config, source))
+    scale = length_scale(h.space, config, source)
+    limits = _Thresholds.of(config, scale, calibration or calibrate(h, config, scale))
     pairs = select_pairs(h, config.pairs, config.within_person)
     per_chunk = max(1, CHUNK_PAIR_FRAMES // max(h.n_frames, 1))
     chunks = [pairs[i:i + per_chunk] for i in range(0, len(pairs), per_chunk)]
@@ -308,6 +313,9 @@ def _vertical(c: _Chunk, a: np.ndarray, b: np.ndarray, gap: np.ndarray) -> None:
         if space.dims == 3:
             _outline_footprints(c, over, upper, lower)
         c.builder.relation("vertical:over", over, upper, lower, converse="vertical:under")
+        if c.wanted("vertical:in-or-over"):
+            c.builder.relation("vertical:in-or-over", c.steady(vertical.in_or_over(ua, la, space, limits.touch)),
+                               upper, lower, debounced=True)
 
 
 def _outline_footprints(c: _Chunk, over: np.ndarray, upper: np.ndarray, lower: np.ndarray) -> None:
@@ -351,10 +359,13 @@ def _relative_motion(c: _Chunk, a: np.ndarray, b: np.ndarray, gap: np.ndarray) -
             for subject, other, component in ((i, j, first), (j, i, second)):
                 flags = np.where(component == UNKNOWN, component, component == value).astype(np.int8)
                 c.builder.relation(f"motion:{symbol}", flags, subject, other, debounced=True)
-    if c.wanted("motion:stable"):
-        c.builder.relation("motion:stable", qtc.stable(pa, va, pb, vb, limits.approach, limits.approach_margin), i,
-                           j, converse="motion:stable")
     ma, mb = c.kin.moving[:, i], c.kin.moving[:, j]
+    if c.wants("motion:stable", "motion:coupled"):
+        steady = qtc.stable(pa, va, pb, vb, limits.approach, limits.approach_margin)
+        c.builder.relation("motion:stable", steady, i, j, converse="motion:stable")
+        if c.wanted("motion:coupled"):
+            carried = coupling.coupled(c.steady(steady), gap <= limits.adjacent, ma, mb, pa, pb, limits.carry)
+            c.builder.relation("motion:coupled", carried, i, j, converse="motion:coupled", debounced=True)
     if c.wanted("motion:parallel"):
         c.builder.relation("motion:parallel", pair_motion.parallel(va, vb, ma, mb, np.radians(md.parallel_angle)),
                            i, j, converse="motion:parallel")

@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import json
 import multiprocessing
-import re
 from collections.abc import Callable, Iterable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import asdict, dataclass, field
@@ -36,8 +35,8 @@ from pathlib import Path
 
 import numpy as np
 
-from activitykg.errors import ActivityKGError, ConfigError, RecordingError
-from activitykg.grounding.config import read_toml
+from activitykg.errors import ActivityKGError, ConfigError
+from activitykg.grounding.config import GroundingConfig, read_toml
 from activitykg.grounding.readers import kit, read
 from activitykg.grounding.recording import Recording
 from activitykg.kg.store import GraphStore
@@ -174,13 +173,15 @@ class Take:
     seconds: dict[str, float] = field(default_factory=dict)
 
 
-def evaluate_recording(recording: Recording, mapping: Mapping) -> Take:
-    """Build one recording's knowledge graph (no reasoner) and label its hands' frames."""
+def evaluate_recording(recording: Recording, mapping: Mapping, grounding: GroundingConfig | None = None) -> Take:
+    """Build one recording's knowledge graph (no reasoner; the knowledge graph's grounding unless ``grounding``
+    says otherwise) and label its hands' frames."""
     from activitykg.kg.pipeline import Settings, build
 
     if recording.ground_truth is None or not recording.ground_truth.segments:
         raise ActivityKGError(f"{recording.source.path or recording.id}: has no ground truth to evaluate against")
-    built = build(recording, Settings(classifier="none"))
+    built = build(recording, Settings(classifier="none") if grounding is None else
+                  Settings(grounding=grounding, classifier="none"))
     store = GraphStore(None)
     store.replace_graphs(built.graphs[:1])
     found = detected(store, built.graph, mapping)
@@ -192,9 +193,10 @@ def evaluate_recording(recording: Recording, mapping: Mapping) -> Take:
     return Take(recording.id, hands, len(found), dict(built.seconds))
 
 
-def evaluate_file(path: Path, format: str | None, options: dict[str, object], mapping: Mapping) -> Take:
+def evaluate_file(path: Path, format: str | None, options: dict[str, object], mapping: Mapping,
+                  grounding: GroundingConfig | None = None) -> Take:
     """Read one recording and :func:`evaluate_recording` it (the unit of work of a worker process)."""
-    return evaluate_recording(read(path, format, **options), mapping)
+    return evaluate_recording(read(path, format, **options), mapping, grounding)
 
 
 def bag_ground_truth(bags: Sequence[Path], folder: Path) -> dict[Path, Path]:
@@ -231,10 +233,12 @@ class Skipped:
 
 def evaluate_files(paths: Sequence[Path], format: str | None, options: dict[str, object], mapping: Mapping, *,
                    workers: int, progress: Callable[[Take | Skipped], None] | None = None,
-                   per_path: dict[Path, dict[str, object]] | None = None) -> tuple[list[Take], list[Skipped]]:
+                   per_path: dict[Path, dict[str, object]] | None = None,
+                   grounding: GroundingConfig | None = None) -> tuple[list[Take], list[Skipped]]:
     """Evaluate recordings in ``workers`` processes: the takes scored and those skipped, each in the order of ``paths``.
 
-    ``per_path`` adds reader options of single recordings (a bag's ``ground_truth`` file). A recording
+    ``per_path`` adds reader options of single recordings (a bag's ``ground_truth`` file), ``grounding``
+    replaces the knowledge graph's grounding configuration (see :func:`evaluate_recording`). A recording
     whose reading or building fails with an :class:`ActivityKGError` is skipped with the error's one
     line as its reason; the others are still scored.
     """
@@ -249,14 +253,14 @@ def evaluate_files(paths: Sequence[Path], format: str | None, options: dict[str,
     if workers <= 1 or len(paths) <= 1:
         for path in paths:
             try:
-                finish(path, evaluate_file(path, format, each[path], mapping))
+                finish(path, evaluate_file(path, format, each[path], mapping, grounding))
             except ActivityKGError as err:
                 finish(path, Skipped(str(path), str(err)))
     else:
         # A fresh interpreter per worker (spawn): nothing of the parent's state is shared by accident.
         context = multiprocessing.get_context("spawn")
         with ProcessPoolExecutor(max_workers=min(workers, len(paths)), mp_context=context) as pool:
-            futures = {pool.submit(evaluate_file, path, format, each[path], mapping): path for path in paths}
+            futures = {pool.submit(evaluate_file, path, format, each[path], mapping, grounding): path for path in paths}
             for future in as_completed(futures):
                 try:
                     finish(futures[future], future.result())

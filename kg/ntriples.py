@@ -33,6 +33,11 @@ def double(value: float) -> str:
     return f'"{float(value)!r}"^^<{XSD.double}>'
 
 
+def boolean(value: bool) -> str:
+    """An ``xsd:boolean`` literal."""
+    return f'"{"true" if value else "false"}"^^<{XSD.boolean}>'
+
+
 def integer(value: int) -> str:
     """An ``xsd:integer`` literal."""
     return f'"{int(value)}"^^<{XSD.integer}>'

@@ -18,7 +18,8 @@ from pathlib import Path
 from activitykg import ontology
 from activitykg.errors import ActivityKGError
 from activitykg.grounding import config as grounding_config
-from activitykg.grounding.abstraction import abstract
+from activitykg.grounding.abstraction import abstract, length_scale
+from activitykg.grounding.calibration import calibrate
 from activitykg.grounding.config import GroundingConfig
 from activitykg.grounding.fluents import FluentTable
 from activitykg.grounding.ground import ground_histories
@@ -86,9 +87,11 @@ def build(recording: Recording, settings: Settings = Settings(), *, progress: Pr
 
     iris = RecordingIRIs(recording.id, settings.base)
     histories = abstract(recording, settings.grounding)
-    fluents = ground_histories(histories, settings.grounding, source=recording.source.path)
+    calibration = calibrate(histories, settings.grounding,
+                            length_scale(histories.space, settings.grounding, recording.source.path))
+    fluents = ground_histories(histories, settings.grounding, source=recording.source.path, calibration=calibration)
     lap("ground")
-    data = populate(recording, fluents, histories, iris)
+    data = populate(recording, fluents, histories, iris, calibration)
     lap("populate")
     work = GraphStore(None)
     graph = str(iris.graph)

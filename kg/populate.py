@@ -13,10 +13,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from activitykg.grounding.calibration import Calibration
 from activitykg.grounding.fluents import FluentTable
 from activitykg.grounding.histories import Histories
 from activitykg.grounding.recording import Kind, Recording
-from activitykg.kg.ntriples import double, integer, iri, lines, text, typed
+from activitykg.kg.ntriples import boolean, double, integer, iri, lines, text, typed
+from activitykg.ontology import container_classes
 from activitykg.ontology.namespaces import (
     AKG,
     DUL,
@@ -92,11 +94,19 @@ def interval_triples(owner: str, start_frame: int, end_frame: int, start_time: f
     yield node, END_FRAME, integer(end_frame)
 
 
-def populate(recording: Recording, fluents: FluentTable, histories: Histories, iris: RecordingIRIs) -> bytes:
-    """N-Triples of the recording's graph: metadata, entities, fluents, histories."""
+def populate(recording: Recording, fluents: FluentTable, histories: Histories, iris: RecordingIRIs,
+             calibration: Calibration | None = None) -> bytes:
+    """N-Triples of the recording's graph: metadata, entities, fluents, histories.
+
+    With the ``calibration`` the histories were grounded with, the recording states its measured noise
+    and contact tolerances, and each entity what its boxes are (``akg:boxKind``) and whether it can be
+    seen to tilt (``akg:showsTilt``).
+    """
     entities = kg_entities(recording, histories)
     triples: list[Triple] = []
     triples += _metadata(recording, iris, entities, len(fluents))
+    if calibration is not None:
+        triples += _calibration(calibration, histories, iris)
     triples += _entities(entities, iris)
     triples += _fluents(fluents, iris)
     triples += _histories(fluents, histories, iris)
@@ -127,10 +137,26 @@ def _metadata(rec: Recording, iris: RecordingIRIs, entities: list[KGEntity], n_f
         yield node, iri(DUL.includesEvent), iri(iris.fluent(n))
 
 
+def _calibration(calibration: Calibration, h: Histories, iris: RecordingIRIs) -> Iterator[Triple]:
+    node = iri(iris.recording)
+    if np.isfinite(calibration.noise):
+        yield node, iri(AKG.positionNoise), double(calibration.noise)
+    yield node, iri(AKG.touchTolerance), double(calibration.touch)
+    yield node, iri(AKG.releaseTolerance), double(calibration.release)
+    for i, entity_id in enumerate(h.ids):
+        if np.isfinite(h.boxes[:, i]).any():
+            yield iri(iris.entity(entity_id)), iri(AKG.boxKind), text(calibration.box_kind(i))
+            yield iri(iris.entity(entity_id)), iri(AKG.showsTilt), boolean(calibration.shows_tilt[i])
+
+
 def _entities(entities: list[KGEntity], iris: RecordingIRIs) -> Iterator[Triple]:
+    containers = container_classes()
     for entity in entities:
         node = iri(iris.entity(entity.id))
-        yield node, A, iri(entity_class(entity))
+        cls = entity_class(entity)
+        yield node, A, iri(cls)
+        if cls in containers:  # what the rules need of the class hierarchy, without a reasoner
+            yield node, A, iri(SOMA.DesignedContainer)
         yield node, A, INDIVIDUAL
         yield node, LABEL, text(entity.id)
         if entity.parent is not None:

@@ -9,16 +9,17 @@ describes the modules and the patterns recording data follows.
 
 from __future__ import annotations
 
+from functools import lru_cache
 from importlib.metadata import version
 from pathlib import Path
 
 from rdflib import Graph, URIRef
-from rdflib.namespace import OWL
+from rdflib.namespace import OWL, RDFS
 
-from activitykg.ontology.namespaces import ONTOLOGY, module_iri
+from activitykg.ontology.namespaces import ONTOLOGY, SOMA, module_iri
 
-__all__ = ["CREATED", "CREATOR", "LICENSE", "MODULES", "ONTOLOGY", "SOURCES", "VERSION", "load", "merged",
-           "ontology_iri", "source_file"]
+__all__ = ["CREATED", "CREATOR", "LICENSE", "MODULES", "ONTOLOGY", "SOURCES", "VERSION", "container_classes", "load",
+           "merged", "ontology_iri", "source_file"]
 
 #: Folder of the Turtle sources.
 SOURCES = Path(__file__).resolve().parent
@@ -65,3 +66,16 @@ def merged() -> Graph:
             graph.remove((module_iri(module), None, None))
     graph.remove((ONTOLOGY, OWL.imports, None))
     return graph
+
+
+@lru_cache(maxsize=1)
+def container_classes() -> frozenset[URIRef]:
+    """The object classes of the ontology that are containers: subclasses of ``soma:DesignedContainer``.
+
+    Read from the Turtle (``external.ttl`` states which SOMA-HOME classes are containers, ``core.ttl``
+    which of the project's classes specialise them), so a recording's graph can say which of its
+    objects are containers without a reasoner.
+    """
+    graph = load(("external", "core"))
+    return frozenset(c for c in graph.transitive_subjects(RDFS.subClassOf, SOMA.DesignedContainer)
+                     if isinstance(c, URIRef) and c != SOMA.DesignedContainer)

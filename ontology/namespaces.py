@@ -247,6 +247,11 @@ class AKG(DefinedNamespace):
     frameRate: URIRef
     frameCount: URIRef
     sourceFormat: URIRef
+    positionNoise: URIRef
+    touchTolerance: URIRef
+    releaseTolerance: URIRef
+    boxKind: URIRef
+    showsTilt: URIRef
     Calculus: URIRef
     converse: URIRef
     # fluents
@@ -302,7 +307,8 @@ class AKG(DefinedNamespace):
     isPassedOverIn: URIRef
     occursIn: URIRef
     occursAt: URIRef
-    # interactions: defined classes for the reasoner
+    # interactions: evidence the rules derive, and defined classes for the reasoner
+    Grip: URIRef
     HandObjectContact: URIRef
     ManipulatedObject: URIRef
     Container: URIRef
@@ -325,6 +331,7 @@ class SOMA(DefinedNamespace):
     Head: URIRef
     Fluid: URIRef
     Appliance: URIRef
+    DesignedContainer: URIRef
     Cup: URIRef
     Bowl: URIRef
     Bottle: URIRef

@@ -58,20 +58,23 @@ def up_axis(positions: np.ndarray) -> tuple[str | None, float]:
         if len(seen) < 2:
             continue
         displacement = seen - seen[0]
-        reach = float(np.linalg.norm(displacement, axis=-1).max())
         magnitude = np.abs(displacement).sum(axis=0)
-        if reach == 0 or not (magnitude > 0).any():
+        if not (magnitude > 0).any():
             continue
-        up = np.clip(displacement, 0.0, None).sum(axis=0) / np.where(magnitude > 0, magnitude, 1.0)
-        shares.append(np.stack([up, np.where(magnitude > 0, 1.0 - up, 0.0)], axis=-1).reshape(-1))
-        reaches.append(reach)
+        # An axis the entity never moves along gives it no vote there (NaN), rather than a vote for neither way.
+        with np.errstate(invalid="ignore", divide="ignore"):
+            up = np.clip(displacement, 0.0, None).sum(axis=0) / np.where(magnitude > 0, magnitude, np.nan)
+        shares.append(np.stack([up, 1.0 - up], axis=-1).reshape(-1))
+        reaches.append(float(np.linalg.norm(displacement, axis=-1).max()))
     if not shares:
         return None, float("nan")
     moving = np.array(reaches) >= MOVING_SHARE * max(reaches)
-    mean = np.array(shares)[moving].mean(axis=0)
+    votes = np.array(shares)[moving]
+    counted = np.isfinite(votes).sum(axis=0)
+    mean = np.where(counted > 0, np.nansum(votes, axis=0) / np.maximum(counted, 1), -1.0)
     best = int(np.argmax(mean))
     # Interleaved as (+x, -x, +y, -y, ...), the order of recording.AXES.
-    return (AXES[best] if mean[best] >= UP_CONFIDENCE else None), float(mean[best])
+    return (AXES[best] if mean[best] >= UP_CONFIDENCE else None), float(max(mean[best], 0.0))
 
 
 def fixed_boxes(boxes: np.ndarray) -> bool:

@@ -2,12 +2,14 @@
 
 ``a`` is *above* ``b`` when a's bottom is at least as high as b's top (within the touch tolerance:
 a cup standing on a table is above it); *over* when it is above and their footprints overlap
-(the cup carried over the laptop). Footprints are the boxes' (:func:`footprints_overlap`, numpy);
+(the cup carried over the laptop); *in or over* when their footprints meet and a's middle is
+higher than b's (a whisk in a bowl, a bottle tipped over it: a's bottom may be inside b, below its
+rim). Footprints are the boxes' (:func:`footprints_overlap`, numpy);
 where an entity's box overstates it — a limb, a hand, a person, whose region is the hull of their
 joints — :func:`polygons_overlap` decides over their true footprints (shapely), for the pair-frames
 the boxes leave in doubt. "Up" is the recording's ``Space.up`` — y down in KIT and
 CAD-120, y up in NTU, z up in the generated scenes. The catalogue relations are one-directional
-booleans: above(a, b) ⇔ below(b, a), over(a, b) ⇔ under(b, a).
+booleans: above(a, b) ⇔ below(b, a), over(a, b) ⇔ under(b, a); in-or-over has no converse.
 """
 
 from __future__ import annotations
@@ -54,3 +56,14 @@ def over(above_codes: np.ndarray, a: np.ndarray, b: np.ndarray, space: Space, to
     """``(...)`` int8 1 where a is above b (``above_codes``) and their footprints overlap."""
     both = (above_codes == 1) & footprints_overlap(a, b, space, tolerance)
     return np.where(above_codes == UNKNOWN, np.int8(UNKNOWN), both).astype(np.int8)
+
+
+def in_or_over(a: np.ndarray, b: np.ndarray, space: Space, tolerance: float = 0.0) -> np.ndarray:
+    """``(...)`` int8 1 where box ``a`` is in or over box ``b`` ``(..., 2, D)``: footprints within ``tolerance``
+    of each other, a's middle higher than b's."""
+    a_bottom, a_top = heights(a, space)
+    b_bottom, b_top = heights(b, space)
+    higher = a_bottom + a_top > b_bottom + b_top
+    meet = (box_separation(a, b)[..., list(horizontal_axes(space))] <= tolerance).all(axis=-1)
+    unknown = np.isnan(a_bottom) | np.isnan(b_bottom)
+    return np.where(unknown, np.int8(UNKNOWN), higher & meet).astype(np.int8)

@@ -3,7 +3,8 @@
 Every recording below the folder is built into its knowledge graph (in worker processes), its
 interactions are mapped to the dataset's actions by ``kg/mappings/<format>.toml`` (or
 ``--mapping FILE``) and scored per hand, frame by frame and segment by segment
-(:mod:`activitykg.kg.evaluate`). Prints a table per action class and writes the whole evaluation as JSON
+(:mod:`activitykg.kg.evaluate`); ``--config FILE`` sets grounding thresholds over the knowledge
+graph's defaults (to score a tuning). Prints a table per action class and writes the whole evaluation as JSON
 with ``--out FILE``.
 
 A folder of ROS bags (``--format rosbag``) is scored against ``--ground-truth DIR``, a folder of
@@ -27,8 +28,17 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from rich.table import Table
 
 from activitykg.errors import ConfigError, RecordingError
+from activitykg.grounding import config as grounding_config
 from activitykg.grounding.readers import discover
-from activitykg.kg.cli.common import BodiesOption, RateOption, UnitsOption, console, errors, reader_options
+from activitykg.kg.cli.common import (
+    BodiesOption,
+    ConfigOption,
+    RateOption,
+    UnitsOption,
+    console,
+    errors,
+    reader_options,
+)
 from activitykg.kg.evaluate import Evaluation, Skipped, Take, bag_ground_truth, evaluate_files, load_mapping, score
 
 
@@ -58,8 +68,12 @@ def evaluate_command(
         "--ground-truth", help="Folder of KIT-layout take_N.json files for a folder of ROS bags: bag i in "
         "file-name order is take_i.")] = None,
     units: UnitsOption = None,
+    config_file: ConfigOption = None,
 ) -> None:
     """Score the interactions found in every recording against its ground truth, per hand."""
+    from activitykg.kg.pipeline import KG_GROUNDING
+
+    grounding = grounding_config.load(config_file, KG_GROUNDING) if config_file is not None else None
     chosen = load_mapping(mapping if mapping is not None else ("kit" if format == "rosbag" else format))
     paths = discover(dataset, format)
     if not paths:
@@ -84,7 +98,7 @@ def evaluate_command(
                   TimeElapsedColumn(), console=errors, transient=True) as bar:
         task = bar.add_task("", total=len(paths))
         takes, skipped = evaluate_files(paths, format, options, chosen, workers=workers, per_path=per_path,
-                                        progress=advance)
+                                        progress=advance, grounding=grounding)
     if not takes:
         raise RecordingError(dataset, f"none of its {len(paths)} recording(s) could be scored (see above)")
     evaluation = score(takes, chosen, skipped)

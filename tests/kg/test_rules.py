@@ -65,10 +65,13 @@ def test_every_rule_file_has_a_header_and_declares_only_the_projects_prefixes():
         assert rule.name == rule.path.stem and rule.description and rule.order > 0, rule.path
         for prefix, iri in re.findall(r"PREFIX\s+(\w+):\s*<([^>]+)>", rule.text):
             assert known[prefix] == iri, (rule.path, prefix)
-    # Every interaction rule makes a task class of the ontology; completion rules (90+) run after all of them.
-    interaction_rules = [r for r in library if r.order < 90]
+    # Every interaction rule makes a task class of the ontology; evidence rules (below 10: grip) type fluents
+    # for them, completion rules (90+) run after all of them.
+    interaction_rules = [r for r in library if 10 <= r.order < 90]
     for rule in interaction_rules:
         assert rule.name in TASKS, rule.name
+    for rule in (r for r in library if r.order < 10):
+        assert "dul:Action" not in rule.body, rule.name
     assert [r.order for r in library] == sorted(r.order for r in library)
 
 

@@ -15,33 +15,16 @@ Seed 2 is left out of :data:`SEEDS` for that reason, not silently.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import pytest
 
 from activitykg.grounding.scenes import pass_the_cup
+from activitykg.kg.matching import Found, found_interactions, mismatches
 from activitykg.kg.pipeline import Settings, build
 from activitykg.kg.store import GraphStore
-from activitykg.ontology.namespaces import AKG, DUL, RDF, RDFS, SOMA, TASKS
+from activitykg.ontology.namespaces import TASKS
 
-#: "within 0.2 s", allowing for the rounding of frame times (six frames at 30 Hz).
-TOLERANCE = 0.2 + 1e-6
 SEEDS = (0, 1, 3, 4)
 LABELS = ("reach_for", "pick_up", "passing_over", "retreat", "put_down")
-ROLES = {"recipient": AKG.hasRecipient, "destination": AKG.hasDestination, "over": AKG.hasObjectPassedOver}
-
-
-@dataclass(frozen=True)
-class Found:
-    """An interaction read back from the graph."""
-
-    task: str                # the most specific task class
-    hand: str
-    patient: str
-    begin: float
-    end: float
-    roles: frozenset         # (role, name) pairs
-    label: str
 
 
 def interactions(seed: int, **variant) -> tuple[list[Found], object]:
@@ -49,43 +32,12 @@ def interactions(seed: int, **variant) -> tuple[list[Found], object]:
     built = build(recording, Settings(classifier="none"))
     store = GraphStore(None)
     store.replace_graphs(built.graphs[:1])
-    found = []
-    for row in store.query(f"""
-            SELECT ?action ?hand ?patient ?begin ?end ?label (GROUP_CONCAT(STR(?class)) AS ?classes) WHERE {{
-              ?action a <{DUL.Action}> ; <{DUL.executesTask}>/<{RDF.type}> ?class ; <{RDFS.label}> ?label ;
-                  <{SOMA.involvesEffector}>/<{RDFS.label}> ?hand ; <{AKG.hasPatient}>/<{RDFS.label}> ?patient ;
-                  <{AKG.occursIn}> [ <{SOMA.hasIntervalBegin}> ?begin ; <{SOMA.hasIntervalEnd}> ?end ] .
-            }} GROUP BY ?action ?hand ?patient ?begin ?end ?label"""):
-        classes = set(row["classes"].value.split())
-        task = str(AKG.PassingOver) if str(AKG.PassingOver) in classes else (classes & {str(t) for t in TASKS.values()}).pop()
-        roles = frozenset((role, r["name"].value) for role, prop in ROLES.items() for r in store.query(
-            f"SELECT ?name WHERE {{ <{row['action'].value}> <{prop}>/<{RDFS.label}> ?name }}"))
-        found.append(Found(task, row["hand"].value, row["patient"].value, float(row["begin"].value),
-                           float(row["end"].value), roles, row["label"].value))
-    return found, recording
-
-
-def expected_task(label: str, roles: dict) -> str:
-    if label == "passing_over" and "over" not in roles:
-        return str(AKG.Passing)
-    return str(TASKS[label])
+    return found_interactions(store, built.graph), recording
 
 
 def check(seed: int, **variant) -> None:
     found, recording = interactions(seed, **variant)
-    rate = recording.source.rate
-    matched = set()
-    for seg in recording.ground_truth.segments:
-        task = expected_task(seg.label, seg.roles)
-        candidates = [f for f in found if f.task == task and f.hand == seg.actor and f.patient == seg.object]
-        assert len(candidates) == 1, (seg, candidates)
-        (f,) = candidates
-        begin, end = seg.start_frame / rate, seg.end_frame / rate
-        assert abs(f.begin - begin) <= TOLERANCE and abs(f.end - end) <= TOLERANCE, (seg, f)
-        assert f.roles == frozenset(seg.roles.items()), (seg, f)
-        matched.add(f)
-    scored = {str(TASKS[label]) for label in LABELS} | {str(AKG.Passing)}
-    assert [f for f in found if f.task in scored and f not in matched] == []  # no spurious interaction
+    assert mismatches(recording, found, LABELS) == []
 
 
 @pytest.mark.parametrize("seed", SEEDS)

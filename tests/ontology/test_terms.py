@@ -140,6 +140,18 @@ def test_soma_dul_and_owl_time_terms_exist_with_the_same_type(onto):
     assert checked >= 75  # the alignment's SOMA, DUL and OWL-Time terms
 
 
+@pytest.mark.shared
+def test_which_objects_are_containers_is_what_soma_home_says():
+    home = shared.soma()
+    stated = {(c, sup) for c, sup in ontology.load(("external",)).subject_objects(RDFS.subClassOf)
+              if c in SOMA and sup in SOMA}
+    assert (SOMA.Bowl, SOMA.DesignedContainer) in stated and (SOMA.Bottle, SOMA.DesignedContainer) in stated
+    for cls, sup in stated:
+        assert sup in set(home.transitive_objects(cls, RDFS.subClassOf)), f"SOMA-HOME does not make {cls} a {sup}"
+    containers = ontology.container_classes()
+    assert {AKG.Bowl, AKG.Bottle, AKG.Cup} <= containers and not {AKG.Whisk, AKG.Knife, AKG.Table} & containers
+
+
 def test_other_borrowed_terms_are_standard_terms(onto):
     for iri in _borrowed(onto):
         for vocabulary in (ns.GEO, ns.PROV, ns.SOSA, ns.SSN, SKOS, DCTERMS, ns.VANN):

@@ -98,7 +98,7 @@ CASES: list[tuple[str, Callable[[Path], Path], list[str]]] = [
     ("kit-gt-unknown-hand", lambda d: kit_take(d, gt={**GOOD_GT, "third_hand": [0, [0, None, None], 2]}),
      ["take_0.json", "third_hand", "which the recording lacks"]),
     ("kit-gt-boundaries-decrease", lambda d: kit_take(d, gt={"right_hand": [0, [1, 4, "whisk_1"], 2, [0, None, None], 1]}),
-     ["take_0.json", "do not increase"]),
+     ["take_0.json", "segment boundary 1 follows 2 (boundaries go backwards"]),
     ("kit-gt-bad-action", lambda d: kit_take(d, gt={"right_hand": [0, [99, 4, "whisk_1"], 2]}),
      ["take_0.json", "action_id", "expected 0..13"]),
     ("kit-gt-beyond-recording", lambda d: kit_take(d, gt={"right_hand": [0, [1, 4, "whisk_1"], 9]}),

@@ -7,8 +7,10 @@ import itertools
 import numpy as np
 import pytest
 
+from activitykg.errors import RecordingError
 from activitykg.grounding.readers import discover, kit, read
 from activitykg.grounding.recording import Kind
+from tests import shared
 
 FRAMES = {0: 588, 1: 577, 2: 582, 3: 511, 4: 607, 5: 511, 6: 661, 7: 627, 8: 574, 9: 678}
 NAMES = {"subject_2", "left hand_1", "right hand_1", "whisk_1", "bowl_1", "bottel_1"}
@@ -89,3 +91,49 @@ def test_idle_right_hand_is_away_from_the_whisk_it_will_approach(takes):
 
 def test_discover_finds_the_takes(kit_dir):
     assert len([p for p in discover(kit_dir) if kit.is_take(p)]) == 10
+
+
+# -- the OptiTrack takes in the KIT layout: read as they come ------------------------------------------
+
+OPTITRACK_TAKES = "optitrack_derived_data/subject0/task_1_k_cooking"
+
+
+@pytest.fixture(scope="module")
+def optitrack_dir():
+    return shared.require(shared.OPTITRACK)
+
+
+def test_optitrack_millimetres_classes_axes_and_ground_truth_are_found_from_the_data(optitrack_dir):
+    rec = read(optitrack_dir / OPTITRACK_TAKES / "take_0", rate=60.0)
+    hand = rec.entity("RightHand_4")
+    assert hand.kind is Kind.HAND and hand.label == "right hand" and hand.properties["source_class"] == "RightHand"
+    assert rec.entity("LeftHand_5").label == "left hand" and hand.parent == "subject0"
+    # 100 x 200 x 50 mm boxes, read as metres.
+    assert np.allclose(np.nanmedian(hand.boxes[:, 1] - hand.boxes[:, 0], axis=0), [0.1, 0.2, 0.05])
+    assert any("millimetres" in note for note in rec.source.notes)
+    assert rec.space.up == "+z" and rec.space.frame == "world" and rec.space.units == "m"
+    assert "motion capture" in rec.source.sensor
+    # The ground truth of subject0 lives under subject_0.
+    assert rec.ground_truth is not None and "subject_0" in rec.ground_truth.source
+    assert {s.actor for s in rec.ground_truth.segments} == {"RightHand_4", "LeftHand_5"}
+    # Saying the units overrides the inference: the same numbers read as metres.
+    as_metres = read(optitrack_dir / OPTITRACK_TAKES / "take_0", rate=60.0, units="m")
+    assert np.allclose(as_metres.entity("RightHand_4").boxes, hand.boxes * 1000)
+    with pytest.raises(RecordingError, match="units: is 'km' \\(expected one of m, mm\\)"):
+        read(optitrack_dir / OPTITRACK_TAKES / "take_0", units="km")
+
+
+def test_the_zed_takes_stay_metres_in_the_camera_frame(takes):
+    rec = takes[0]
+    assert rec.space.up == "-y" and rec.space.frame == "camera"
+    assert not any("millimetres" in note for note in rec.source.notes) and "RGB-D" in rec.source.sensor
+
+
+@pytest.mark.parametrize(("take", "problem"), [
+    ("take_2", r"take_2\.json: right_hand segment 1 \(frame 25\): instance_name: names unknown entity 'whisk_4'"),
+    ("take_5", r"take_5\.json: right_hand\[4\]: segment boundary 96 follows 112 \(boundaries go backwards"),
+])
+def test_the_faulty_optitrack_ground_truth_is_named_in_one_line(optitrack_dir, take, problem):
+    with pytest.raises(RecordingError, match=problem) as raised:
+        read(optitrack_dir / OPTITRACK_TAKES / take, rate=60.0)
+    assert "\n" not in str(raised.value)

@@ -12,7 +12,7 @@ from activitykg.grounding.recording import Space
 from activitykg.grounding.relations.codes import converse
 from activitykg.grounding.relations.qdc import qdc
 from activitykg.grounding.relations.size import size_relation
-from activitykg.grounding.relations.vertical import above, footprints_overlap, over
+from activitykg.grounding.relations.vertical import above, footprints_overlap, in_or_over, over
 from activitykg.grounding.signals import hysteresis, quantise
 
 QDC, SIZE = family("qdc"), family("size")
@@ -69,6 +69,20 @@ def test_above_and_over_use_the_up_axis(space):
     moved[:, 0] += 2.0  # beside the table: still higher, but not over it
     assert above(moved, table, space, 0.01) == 1 and not footprints_overlap(moved, table, space)
     assert over(above(moved, table, space, 0.01), moved, table, space, 0.01) == 0
+
+
+@pytest.mark.parametrize("space", [Space(3, "m", "+z", "world"), Space(3, "m", "-y", "camera")])
+def test_in_or_over_a_bowl_is_where_the_middle_is_higher_and_the_footprints_meet(space):
+    bowl, _ = cup_over(space, 0.0)  # a 10 cm box standing on the table
+    low, high = cup_over(space, 0.03)[0], cup_over(space, 0.10)[0]
+    whisk = np.stack([np.minimum(low[0], high[0]), np.maximum(low[1], high[1])])  # from 3 cm in the bowl to 10 cm above
+    whisk[:, 0] += 0.02
+    assert in_or_over(whisk, bowl, space) == 1 and above(whisk, bowl, space, 0.01) == 0
+    assert in_or_over(bowl, whisk, space) == 0  # the bowl's middle is the lower one
+    beside = whisk.copy()
+    beside[:, 0] += 0.13  # a bottle tipped beside the bowl: 5 cm apart, within a tolerance of 6 cm only
+    assert in_or_over(beside, bowl, space, 0.01) == 0 and in_or_over(beside, bowl, space, 0.06) == 1
+    assert in_or_over(np.full((2, 3), np.nan), bowl, space) == UNKNOWN
 
 
 def test_resting_on_counts_as_above_only_within_the_tolerance():
