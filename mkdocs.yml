@@ -17,11 +17,13 @@ nav:
       - Grounding: grounding.md
       - Knowledge graph: knowledge-graph.md
       - Interaction rules: rules.md
+      - Abduction: abduction.md
       - Evaluation: evaluation.md
       - Querying: querying.md
       - OWL classification: classification.md
       - Qualitative reasoning: qualitative-reasoning.md
       - Publishing: publishing.md
+      - Building on a cluster: cluster.md
       - Notebooks and pictures: notebooks.md
   - Ontology:
       - Ontology: ontology.md
@@ -30,12 +32,14 @@ nav:
       - Command line: cli.md
       - Python API: api.md
       - Layout: layout.md
+      - Reliability: reliability.md
   - Benchmarks:
       - Overview: benchmarks/index.md
       - Grounding: benchmarks/grounding.md
       - Knowledge graph: benchmarks/knowledge-graph.md
       - ROS bags: benchmarks/rosbag.md
       - Qualitative reasoning: benchmarks/qualitative.md
+      - Cluster builds: benchmarks/cluster.md
   - Real datasets: datasets.md
 markdown_extensions:
   - admonition

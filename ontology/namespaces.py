@@ -47,6 +47,7 @@ __all__ = [
     "DEFAULT_BASE",
     "DUL",
     "DUL_ONTOLOGY",
+    "FORMAT",
     "GEO",
     "ONTOLOGY",
     "OWL",
@@ -314,6 +315,10 @@ class AKG(DefinedNamespace):
     Container: URIRef
     LiquidFilledObject: URIRef
     UnsafePassingOver: URIRef
+    # interactions: abduction
+    HypothesisedObject: URIRef
+    wasAbducedFrom: URIRef
+    AbducedInteraction: URIRef
 
 
 class SOMA(DefinedNamespace):
@@ -434,6 +439,22 @@ class SD(DefinedNamespace):
     graph: URIRef
 
 
+class FORMAT(DefinedNamespace):
+    """W3C's unique IRIs of file formats (https://www.w3.org/ns/formats/), as service descriptions name
+    result formats; ``FORMAT["JSON-LD"]`` and ``FORMAT["N-Triples"]`` for the names with a hyphen."""
+
+    _NS = Namespace("http://www.w3.org/ns/formats/")
+    _fail = True
+    _extras = ("JSON-LD", "N-Triples")
+
+    Turtle: URIRef
+    RDF_XML: URIRef
+    SPARQL_Results_JSON: URIRef
+    SPARQL_Results_XML: URIRef
+    SPARQL_Results_CSV: URIRef
+    SPARQL_Results_TSV: URIRef
+
+
 #: Prefix names of the vocabularies the project uses: readable names in query results, and SPARQL
 #: that may use them without declaring them (``activitykg query``).
 PREFIXES: dict[str, str] = {
@@ -502,10 +523,11 @@ def joint_term(joint: str) -> URIRef:
     return AKG[joint_local_name(joint)]
 
 
-#: Interaction labels of the ground truth (the generated scene, KIT, the paper's Table 3) → task classes.
+#: Interaction labels of the ground truth (the generated scene, KIT, the paper's Table 3) → task classes;
+#: ``handover`` names the pass abduced where no object was tracked (``queries/rules/handover.rq``).
 TASKS: dict[str, URIRef] = {
     "reach_for": AKG.ReachingFor, "pick_up": AKG.PickingUp, "pick": AKG.PickingUp,
-    "put_down": AKG.PuttingDown, "put": AKG.PuttingDown, "pass": AKG.Passing,
+    "put_down": AKG.PuttingDown, "put": AKG.PuttingDown, "pass": AKG.Passing, "handover": AKG.Passing,
     "passing_over": AKG.PassingOver, "retreat": AKG.Retreating, "approach": AKG.Approaching,
     "lift": AKG.Lifting, "place": AKG.Placing, "hold": AKG.Holding, "pour": AKG.Pouring, "cut": AKG.Cutting,
     "hammer": AKG.Hammering, "saw": AKG.Sawing, "stir": AKG.Stirring, "screw": AKG.Screwing,

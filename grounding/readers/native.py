@@ -31,6 +31,7 @@ Reading checks every field and the version (this code reads version 1) and raise
 from __future__ import annotations
 
 import json
+import math
 import zipfile
 from pathlib import Path
 from typing import Any
@@ -44,6 +45,9 @@ from activitykg.grounding.recording import Entity, GroundTruth, Kind, Recording,
 FORMAT = "activitykg-recording"
 VERSION = 1
 TRACKS = ("points", "boxes", "orientation", "confidence")
+#: The JSON types of an inline track's values, by numpy kind (null is NaN in float tracks).
+_JSON_TYPES: dict[str, tuple[type, ...]] = {"f": (int, float, type(None)), "i": (int,), "U": (str,)}
+_TYPE_NAMES = {"f": "numbers or null", "i": "integers", "U": "strings"}
 
 
 def looks_like(data: object) -> bool:
@@ -62,7 +66,9 @@ def write(recording: Recording, path: Path) -> Path:
     def store(name: str, array: np.ndarray) -> Any:
         if inline:
             flat = array.reshape(-1)
-            values = flat.tolist() if array.dtype.kind in "iU" else np.where(np.isnan(flat), None, flat).tolist()
+            values = flat.tolist()
+            if array.dtype.kind not in "iU":
+                values = [None if math.isnan(v) else v for v in values]
             return {"shape": list(array.shape), "values": values}
         arrays[name] = array
         return {"shape": list(array.shape), "values": name}
@@ -100,7 +106,7 @@ def write(recording: Recording, path: Path) -> Path:
     if inline:
         path.write_text(json.dumps(header, allow_nan=False), encoding="utf-8")
     else:
-        np.savez_compressed(path, header=np.array(json.dumps(header)), **arrays)
+        np.savez_compressed(path, allow_pickle=False, header=np.array(json.dumps(header)), **arrays)
     return path
 
 
@@ -144,9 +150,15 @@ def _parse(doc: Any, path: Path, archive: Any) -> Recording:
                                      field="values")
             data = np.asarray(archive[values])
         else:
+            # Exact JSON types: numpy would take true as 1.0 and "0.5" as 0.5 without a word.
+            allowed = _JSON_TYPES[np.dtype(dtype).kind]
+            wrong = next((i for i, v in enumerate(values) if type(v) not in allowed), None)
+            if wrong is not None:
+                raise RecordingError(path, f"holds {json.dumps(values[wrong])[:40]} at index {wrong} (expected "
+                                           f"{_TYPE_NAMES[np.dtype(dtype).kind]})", where=where, field="values")
             try:
                 data = np.array([np.nan if v is None else v for v in values], dtype=dtype)
-            except (TypeError, ValueError):
+            except (TypeError, ValueError, OverflowError):
                 raise RecordingError(path, f"holds a value that is not of type {np.dtype(dtype).name}",
                                      where=where, field="values") from None
         if not all(isinstance(d, int) and d >= 0 for d in shape) or int(np.prod(shape)) != data.size:

@@ -38,8 +38,10 @@ from activitykg.kg.cli.common import (
     console,
     errors,
     reader_options,
+    show_table,
 )
 from activitykg.kg.evaluate import Evaluation, Skipped, Take, bag_ground_truth, evaluate_files, load_mapping, score
+from activitykg.outputs import checked_output, written
 
 
 def table(evaluation: Evaluation) -> Table:
@@ -74,6 +76,8 @@ def evaluate_command(
     from activitykg.kg.pipeline import KG_GROUNDING
 
     grounding = grounding_config.load(config_file, KG_GROUNDING) if config_file is not None else None
+    if out is not None:
+        checked_output(out, "--out")
     chosen = load_mapping(mapping if mapping is not None else ("kit" if format == "rosbag" else format))
     paths = discover(dataset, format)
     if not paths:
@@ -105,12 +109,13 @@ def evaluate_command(
     left_out = f", {len(skipped)} skipped" if skipped else ""
     console.print(f"[bold]{len(takes)} recordings[/bold]{left_out}, {evaluation.frames} hand-frames, "
                   f"mapping {chosen.source}", soft_wrap=True)
-    console.print(table(evaluation))
+    show_table(table(evaluation))
     console.print(f"frame-level macro-F1 {evaluation.macro_f1:.3f} (over the classes of the ground truth), "
                   f"accuracy {evaluation.accuracy:.3f}; segment F1@50 {evaluation.segment_f1:.3f}")
     if out is not None:
-        out.write_text(evaluation.to_json(), encoding="utf-8")
-        console.print(f"→ {out}")
+        with written(out) as (partial,):
+            partial.write_text(evaluation.to_json(), encoding="utf-8")
+        console.print(f"→ {out}", soft_wrap=True)
     if skipped:
         raise typer.Exit(code=1)
 

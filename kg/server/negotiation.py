@@ -8,7 +8,11 @@ for CONSTRUCT, DESCRIBE and resource descriptions (Turtle, N-Triples, JSON-LD, R
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 import pyoxigraph as ox
+
+from activitykg.ontology.namespaces import FORMAT
 
 HTML = "text/html"
 
@@ -24,6 +28,17 @@ GRAPHS: dict[str, ox.RdfFormat | None] = {
     "text/turtle": ox.RdfFormat.TURTLE, "application/n-triples": ox.RdfFormat.N_TRIPLES,
     "application/ld+json": ox.RdfFormat.JSON_LD, "application/rdf+xml": ox.RdfFormat.RDF_XML,
     "application/xml": ox.RdfFormat.RDF_XML, "text/plain": ox.RdfFormat.N_TRIPLES, HTML: None,
+}
+
+#: Each format's W3C IRI, as the service description names it (pyoxigraph's ``RdfFormat.JSON_LD.iri``
+#: is not W3C's).
+FORMAT_IRIS: dict[ox.QueryResultsFormat | ox.RdfFormat, str] = {
+    ox.QueryResultsFormat.JSON: str(FORMAT.SPARQL_Results_JSON),
+    ox.QueryResultsFormat.XML: str(FORMAT.SPARQL_Results_XML),
+    ox.QueryResultsFormat.CSV: str(FORMAT.SPARQL_Results_CSV),
+    ox.QueryResultsFormat.TSV: str(FORMAT.SPARQL_Results_TSV),
+    ox.RdfFormat.TURTLE: str(FORMAT.Turtle), ox.RdfFormat.N_TRIPLES: str(FORMAT["N-Triples"]),
+    ox.RdfFormat.JSON_LD: str(FORMAT["JSON-LD"]), ox.RdfFormat.RDF_XML: str(FORMAT.RDF_XML),
 }
 
 
@@ -74,7 +89,7 @@ def negotiate(accept: str | None, offers: list[str]) -> str | None:
     return offer if q > 0 else None
 
 
-def canonical(media_type: str, offers: dict[str, ox.QueryResultsFormat | ox.RdfFormat | None]) -> str:
+def canonical(media_type: str, offers: Mapping[str, ox.QueryResultsFormat | ox.RdfFormat | None]) -> str:
     """The media type an answer is labelled with: the format's own, for aliases such as application/json."""
     format = offers.get(media_type)
     return f"{HTML}; charset=utf-8" if format is None else format.media_type

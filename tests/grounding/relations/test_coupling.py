@@ -75,6 +75,6 @@ def test_travelled_is_the_farthest_distance_from_each_runs_start():
     positions = rng.normal(0.0, 1.0, (50, 3))
     positions[7] = np.nan
     first, last = np.array([0, 5, 30]), np.array([4, 12, 49])
-    expected = [np.nanmax(np.linalg.norm(positions[a:b + 1] - positions[a], axis=1)) for a, b in zip(first, last)]
+    expected = [np.nanmax(np.linalg.norm(positions[a:b + 1] - positions[a], axis=1)) for a, b in zip(first, last, strict=True)]
     assert np.allclose(coupling.travelled(positions, first, last), expected)
     assert coupling.travelled(positions, first[:0], last[:0]).shape == (0,)
