@@ -33,8 +33,8 @@ from activitykg.grounding.recording import Recording
 from activitykg.kg import classification, rules
 from activitykg.kg.populate import populate
 from activitykg.kg.store import GraphData, GraphStore, Store
+from activitykg.kg.tbox import ontology_ntriples
 from activitykg.ontology.namespaces import DEFAULT_BASE, ONTOLOGY, OWL, RecordingIRIs
-from activitykg.ontology.publish import serialise
 
 if TYPE_CHECKING:
     from activitykg.kg.distributed import DaskCluster
@@ -128,27 +128,32 @@ def build(recording: Recording, settings: Settings = Settings(), *, progress: Pr
     graph = str(iris.graph)
     work.replace_graphs([GraphData(graph, data)])
     derived = rules.run(work, graph)
+    stated = GraphData(graph, work.dump(graph))
     lap("rules")
-    inferred = classification.classify(work, graph, settings.classifier)
+    inferred = classification.inferred(graph, stated.ntriples, settings.classifier)
     lap("classify")
-    graphs = [GraphData(graph, work.dump(graph)), inferred]
+    graphs = [stated, inferred]
     return Built(recording.id, graph, graphs, fluents, len(set(fluents.entity_names)), len(fluents),
                  derived.per_rule, inferred.triples, clock)
 
 
-def load_into(store: GraphStore, built: Built) -> None:
+def load_into(store: Store, built: Built) -> None:
     """Replace the recording's graphs in ``store`` (all or nothing); add the ontology graph if it is missing."""
     install_ontology(store)
     store.replace_graphs(built.graphs)
 
 
 def install_ontology(store: Store) -> bool:
-    """Put the ontology in its own named graph unless this version is there already; True if it loaded it."""
+    """Put the ontology in its own named graph unless this version is there already; True if it loaded it.
+
+    The check is one ``ASK`` for the ontology's ``owl:versionInfo``, so every load makes it; the ontology
+    comes parsed by pyoxigraph (:func:`activitykg.kg.tbox.ontology_ntriples`), not by rdflib (slower).
+    """
     graph = str(ONTOLOGY)
     current = store.query(f"ASK {{ GRAPH <{graph}> {{ <{graph}> <{OWL.versionInfo}> \"{ontology.VERSION}\" }} }}")
     if current:
         return False
-    store.replace_graphs([GraphData(graph, serialise("nt"))])
+    store.replace_graphs([GraphData(graph, ontology_ntriples())])
     return True
 
 

@@ -21,14 +21,13 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 from rich.table import Table
 
 from activitykg.errors import ConfigError, RecordingError
-from activitykg.grounding import config as grounding_config
 from activitykg.grounding.readers import discover
 from activitykg.kg.cli.common import (
     BodiesOption,
@@ -40,8 +39,10 @@ from activitykg.kg.cli.common import (
     reader_options,
     show_table,
 )
-from activitykg.kg.evaluate import Evaluation, Skipped, Take, bag_ground_truth, evaluate_files, load_mapping, score
 from activitykg.outputs import checked_output, written
+
+if TYPE_CHECKING:
+    from activitykg.kg.evaluate import Evaluation
 
 
 def table(evaluation: Evaluation) -> Table:
@@ -73,6 +74,15 @@ def evaluate_command(
     config_file: ConfigOption = None,
 ) -> None:
     """Score the interactions found in every recording against its ground truth, per hand."""
+    from activitykg.grounding import config as grounding_config
+    from activitykg.kg.evaluate import (  # the pipeline: heavy
+        Skipped,
+        Take,
+        bag_ground_truth,
+        evaluate_files,
+        load_mapping,
+        score,
+    )
     from activitykg.kg.pipeline import KG_GROUNDING
 
     grounding = grounding_config.load(config_file, KG_GROUNDING) if config_file is not None else None
