@@ -195,9 +195,8 @@ def query(store: Store, sparql: str, *, graphs: list[str] | None = None,
     >>> import activitykg as akg
     >>> store = akg.open_store()
     >>> akg.load(store, akg.build(akg.scene(), classifier="none"))
-    >>> for row in list(akg.query(store, "interactions"))[:2]:
+    >>> for row in akg.query(store, "interactions", task="akg:PickingUp"):
     ...     print(row["label"].value, "from", round(float(row["begin"].value), 2), "s")
-    Person1 reaches for the cup from 0.77 s
     Person1 picks up the cup from 1.6 s
     >>> len(list(akg.query(store, "fluents", entity="laptop", recording="pass-the-cup-over-full-seed0"))) > 10
     True

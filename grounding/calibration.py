@@ -11,7 +11,8 @@ relations are grounded (:func:`calibrate`):
   is below the stationary threshold;
 - **boxes**: how many entities have segmented extents (boxes whose size changes with what the
   sensor sees) and how many fixed-size boxes around a tracked centre
-  (:func:`activitykg.grounding.readers.inference.fixed_boxes`).
+  (:func:`activitykg.grounding.readers.inference.fixed_boxes`), or a declared extent turned with a
+  tracked orientation (a motion-capture body read with a bodies file).
 
 The gap between two boxes carries the noise of two faces, so touching allows for
 ``topology.noise_multiple`` standard deviations of it: the touch tolerance is the larger of the
@@ -84,7 +85,11 @@ def calibrate(h: Histories, config: GroundingConfig, scale: float = 1.0) -> Cali
     """The :class:`Calibration` of a recording's histories; ``scale`` is recording units per metre."""
     t, m = config.topology, config.motion
     noise = face_noise(h, m.smoothing, (m.speed - m.speed_hysteresis) * scale)
-    fixed = tuple(fixed_boxes(h.boxes[:, i]) for i in range(h.n_entities))
+    # A box turned with a tracked orientation (a pose and a declared extent: a motion-capture rigid body) is
+    # no surface either, though its axis-aligned bounds change as the body turns; a skeleton's parts, also
+    # oriented, have outlines of tracked joints instead.
+    posed = np.isfinite(h.side).all(axis=-1).any(axis=0) & ~h.has_outline(np.arange(h.n_entities))
+    fixed = tuple(bool(posed[i]) or fixed_boxes(h.boxes[:, i]) for i in range(h.n_entities))
     upright = np.isfinite(h.upright).all(axis=-1).any(axis=0)
     shows_tilt = tuple(bool(upright[i]) or not fixed[i] for i in range(h.n_entities))
     noise = noise if math.isfinite(noise) else 0.0

@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 from activitykg.grounding.abstraction import abstract
 from activitykg.grounding.calibration import calibrate, face_noise, slope_noise
 from activitykg.grounding.config import GroundingConfig
+from activitykg.grounding.geometry import quaternion_axes, rotate
 from activitykg.grounding.histories import EntityHistory, Histories
 from activitykg.grounding.recording import Kind, Space
 from activitykg.grounding.scenes import pass_the_cup
@@ -76,3 +77,18 @@ def test_the_generated_scene_shows_its_noise():
     noisy = calibrate(abstract(pass_the_cup(0, noise=0.02), config), config)
     assert clean.noise < 0.001 and clean.touch == config.topology.touch_tolerance
     assert 0.012 < noisy.noise < 0.025 and noisy.touch > clean.touch and noisy.speed > clean.speed
+
+
+def test_a_declared_extent_turned_with_a_tracked_orientation_is_a_fixed_box():
+    """A rigid body's box turns with it, so its axis-aligned bounds change size, yet its faces are no surfaces."""
+    angle = np.linspace(0.0, np.pi / 2, len(T))
+    quaternions = np.stack([np.cos(angle / 2), 0 * angle, 0 * angle, np.sin(angle / 2)], axis=-1)  # about z
+    forward, side = quaternion_axes(quaternions)
+    half = np.array([0.1, 0.02, 0.05])
+    corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]) * half
+    turned = rotate(quaternions[:, None], np.broadcast_to(corners, (len(T), 8, 3)))
+    box = np.stack([turned.min(axis=1), turned.max(axis=1)], axis=1)
+    body = EntityHistory("body", Kind.OBJECT, "bottle", None, box, np.zeros((len(T), 3)), forward, side)
+    segmented = EntityHistory("segmented", Kind.OBJECT, "bowl", None, box, np.zeros((len(T), 3)))
+    found = calibrate(Histories.stack([body, segmented], T, np.arange(len(T)), WORLD), GroundingConfig())
+    assert found.fixed == (True, False)

@@ -409,8 +409,12 @@ def test_evaluate_scores_a_folder_of_bags_against_their_takes(cli, tmp_path):
     result = json.loads(out.read_text(encoding="utf-8"))
     classes = {c["action"]: c for c in result["classes"]}
     assert len(result["recordings"]) == 8 and "8 recordings" in stdout
-    # docs/rosbag.md: 0.61 (the KIT-layout frames of the same takes, read as boxes in metres: 0.43)
-    assert result["macro_f1"] >= 0.55
+    # Issue 13: at least what the KIT-layout frames made from the same bags score (the same eight takes).
+    layout = tmp_path / "layout.json"
+    status, _, err = cli("evaluate", str(shared.require(shared.OPTITRACK / "optitrack_derived_data")), "--format", "kit",
+                         "--rate", "60", "--workers", "2", "--out", str(layout))
+    assert status == 1, err  # the two faulty takes skipped
+    assert result["macro_f1"] >= json.loads(layout.read_text(encoding="utf-8"))["macro_f1"] >= 0.8
     assert classes["pour"]["f1"] > 0.1  # the tilted bottle: 0.00 without the tilt cue
     status, _, err = cli("evaluate", str(tmp_path / "bags"), "--format", "rosbag")
     assert status == 2 and "--ground-truth: missing" in err

@@ -55,7 +55,7 @@ def test_demo_tells_the_story_and_flags_the_unsafe_passing_over():
     result = run_cli("demo")
     assert result.returncode == 0, result.stderr
     story = " ".join(result.stdout.split())
-    assert "Person1 reaches for the cup, picks up the cup" in story
+    assert "Person1 approaches the cup, reaches for the cup, lifts the cup, picks up the cup" in story  # KIT's and the paper's
     assert "passes the cup over the laptop to Person2" in story and "Person2 puts the cup down on the table" in story
     assert "unsafe passing-over: Person1 passes the cup over the laptop to Person2" in story
 

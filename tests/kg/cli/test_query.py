@@ -92,8 +92,10 @@ def check_interactions(cli, store, scene):
     assert [row.get("agent") for row in found] == ["Person1", "Person1", "Person1", "Person2"]
     assert {row["patient"] for row in found} == {"cup"} and found[2]["interaction"] == UNSAFE
     # The generated scene in the order of its ground truth (a pass refined to a passing-over counts once).
+    # (KIT's approach and lift, the same movements in the vocabulary of another dataset, are left aside.)
     tasks = [row["task"].split("#")[1] for row in rows(cli, store, "interactions", f"recording={SCENE}")]
-    assert tasks[:2] == ["ReachingFor", "PickingUp"] and "PassingOver" in tasks and "Passing" not in tasks
+    paper = [task for task in tasks if task not in ("Approaching", "Lifting")]
+    assert paper[:2] == ["ReachingFor", "PickingUp"] and "PassingOver" in tasks and "Passing" not in tasks
     picks = rows(cli, store, "interactions", "task=akg:PickingUp")
     assert {row["recording"] for row in picks} == {"pass-the-cup-full-over", SCENE}
 
@@ -153,7 +155,10 @@ def check_holds_at(cli, store, scene):
                 if table.start_time[k] <= t <= table.end_time[k]}
     found = {(row["relation"], row["subject"], row["object"])
              for row in rows(cli, store, "holds-at", f"recording={SCENE}", f"time={t}")}
-    assert found == expected and len(found) > 50
+    # The rules add one fluent class of their own: a grip (queries/rules/grip.rq), on a contact or a coupling.
+    grips = {(h, o) for r, h, o in found if r == str(AKG.Grip)}
+    assert grips and grips <= {(h, o) for r, h, o in expected if r in (str(AKG.RCC8_c), str(AKG.Motion_coupled))}
+    assert {row for row in found if row[0] != str(AKG.Grip)} == expected and len(found) > 50
 
 
 def check_fluents(cli, store, scene):
