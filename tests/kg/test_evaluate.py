@@ -96,9 +96,8 @@ def test_evaluate_on_the_kit_takes_reaches_the_acceptance_figure(cli, kit_dir, t
     assert len(result["recordings"]) == 10 and result["frames"] == 11832
     classes = {c["action"]: c for c in result["classes"]}
     assert set(KIT_CLASSES) <= set(classes)
-    assert result["macro_f1"] >= 0.6  # the figure
-    # What the rules reach today (docs/evaluation.md: 0.87); a drop below this is a regression to look into.
-    assert result["macro_f1"] >= 0.8 and result["segment_f1"] >= 0.75
+    # The bounds of the frame-level figure on both sensors: tests/kg/test_evaluate_sensors.py.
+    assert result["segment_f1"] >= 0.75
     for action in KIT_CLASSES:
         assert classes[action]["f1"] >= 0.6, action
         assert action in stdout
