@@ -22,7 +22,7 @@ Three choices:
   (:mod:`activitykg.kg.rl`); it does not report inconsistencies.
 - ``hermit``: OWL 2 DL, complete for the defined classes and checking consistency (an
   inconsistent graph is an error), through HermiT's command line (:mod:`activitykg.ontology.hermit`);
-  about 100 s for a KIT take, so for small recordings and for checking. The facts in standard
+  orders of magnitude slower than ``rl`` on a KIT take, so for small recordings and for checking. The facts in standard
   terms are the compiled closure's (HermiT's command line reports classes only).
 - ``none``: no inferred graph; the store then answers in the project's terms only.
 """

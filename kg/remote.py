@@ -7,8 +7,8 @@ embedded :class:`activitykg.kg.store.GraphStore` has:
 - writes go through the SPARQL 1.1 Update endpoint as **one request** per call:
   :meth:`RemoteStore.replace_graphs` sends ``DROP SILENT GRAPH …; INSERT DATA { GRAPH … }`` for all
   its graphs together, and SPARQL 1.1 Update asks a service to apply a request atomically, so the
-  replacement is all or nothing. (A Graph Store Protocol ``PUT`` per graph was no faster on
-  ``oxigraph serve`` — 0.9 s against 1.1 s for 24k triples — and is atomic per graph only.)
+  replacement is all or nothing. (A Graph Store Protocol ``PUT`` per graph is atomic per graph
+  only, and was no faster on ``oxigraph serve``: ``docs/benchmarks/knowledge-graph.md``.)
 - reads of whole graphs (:meth:`RemoteStore.dump`) use the Graph Store Protocol ``GET``;
 - :meth:`RemoteStore.query` sees the union of the named graphs as its default graph, as the
   embedded store does: it names them with ``default-graph-uri`` (and every graph with

@@ -4,12 +4,12 @@ One thin class, :class:`GraphStore`, over :class:`pyoxigraph.Store` (on disk by 
 request). Its one way to write a recording is :meth:`GraphStore.replace_graphs`: the named graphs
 given are replaced as a whole, and if anything fails the store is left exactly as it was.
 
-How it writes (measured on this machine with pyoxigraph 0.5, 50k triples, on disk): a graph that
-does not exist yet is bulk-loaded (≈ 0.2 s; on failure the partial graph is removed again, which
-restores the previous state: no graph); a graph that exists is replaced by one SPARQL update
-``DROP …; INSERT DATA …``, which Oxigraph applies as one transaction (≈ 2 s; staging the data in a
-temporary graph and ``MOVE``-ing it took 3.3 s, and a ``remove_graph`` followed by a load is not
-atomic).
+How it writes: a graph that does not exist yet is bulk-loaded (the fast path; on failure the
+partial graph is removed again, which restores the previous state: no graph); a graph that exists
+is replaced by one SPARQL update ``DROP …; INSERT DATA …``, which Oxigraph applies as one
+transaction (slower, as it parses the data as SPARQL; staging the data in a temporary graph and
+``MOVE``-ing it was slower still, and a ``remove_graph`` followed by a load is not atomic). The
+figures: ``docs/benchmarks/knowledge-graph.md``.
 """
 
 from __future__ import annotations

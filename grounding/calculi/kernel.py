@@ -2,9 +2,8 @@
 
 Why numba: path consistency revises one arc at a time, and each revision decides which arcs come
 next, so the work is sequential per arc. Vectorising the inner loop over the third node with numpy
-(measured on this machine, A(n, d, l) networks) costs 30–50 µs of call overhead per arc: RCC-8
-n=50, d=9 took 17 ms and Allen n=200, d=9 took 100–115 ms, against the 20 ms and 40–80 ms of the
-target (20× GQR). Compiled, the same loop runs at tens of nanoseconds per triple. ``cache=True``
+pays numpy's call overhead once per arc, which is more than the revision itself; compiled, the loop
+pays nothing per call (the figures against GQR: ``docs/benchmarks/qualitative.md``). ``cache=True``
 keeps the compiled code on disk, so only a process that finds no cache pays the compile time.
 
 Layout shared by all functions here (``n`` nodes, relations as ``uint16`` bitsets, see
@@ -120,7 +119,7 @@ def close(m: np.ndarray, converse: np.ndarray, table: np.ndarray, width: int, un
         count -= 1
         queued[i, j] = False
         rij = int(m[i, j])  # constant while (i, j) is revised from: only arcs with k change
-        # The two revisions are written out: through a shared per-k helper the loop ran 4-10x slower.
+        # The two revisions are written out: a shared per-k helper was not inlined, and the loop ran several times slower.
         for k in range(n):
             if k in (i, j):
                 continue

@@ -3,8 +3,8 @@
 A request whose ``Content-Length`` is over the limit is answered 413 at once, before the application
 runs and before any of its body is received; one without a length (chunked) is counted as it is
 received and answered 413 as soon as it passes the limit. Either way the server holds at most the
-limit of any body in memory. Without the limit, a 300 MB POST was read whole and answered after 14 s,
-the server growing from 148 to 454 MB.
+limit of any body in memory, where without it a large POST was read whole before being answered
+(``docs/benchmarks/index.md``, ``serve``).
 """
 
 from __future__ import annotations

@@ -10,9 +10,10 @@ worker (waiting for one, or for a write to end, counts). At the deadline a query
 once, whatever its worker is doing. The worker is ended by pebble's timeout, given as the time left
 when the task is handed over, so it falls due at the deadline (plus pebble's 0.1 s polling); a task
 that a worker picks up only after its deadline (behind a worker still starting) returns at once
-(:func:`activitykg.kg.server.tasks.in_time`) rather than being killed. Earlier the answer waited for
-pebble's timeout, counted from the moment a worker picked the task up: 503 came 0.3 s (queries) to
-3 s (updates, whose worker ignored SIGTERM while Rust ran) past ``--timeout``. Cancelling pebble's
+(:func:`activitykg.kg.server.tasks.in_time`) rather than being killed. Counting pebble's timeout
+from the moment a worker picks the task up instead would answer late by as long as the task waited
+for a worker, and longer for updates, whose worker ignores SIGTERM while Rust runs (the figures:
+``docs/benchmarks/index.md``, ``serve``). Cancelling pebble's
 future instead would end a worker that picks the task up later, even one still starting: under load,
 every worker was killed while it started, and nothing was answered any more.
 

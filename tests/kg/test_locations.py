@@ -9,7 +9,7 @@ from activitykg.kg.remote import RemoteStore
 from activitykg.kg.store import GraphStore, StoreError
 
 
-@pytest.mark.parametrize("location", ["ftp://x/", "htp://127.0.0.1:7878/", "file:///tmp/kg", "sparql://host/",
+@pytest.mark.parametrize("location", ["ftp://x/", "htp://127.0.0.1:7878/", "file:///var/kg", "sparql://host/",
                                       "HTTPX://host/"])
 def test_other_schemes_are_refused_and_create_nothing(tmp_path, monkeypatch, location):
     monkeypatch.chdir(tmp_path)
