@@ -119,7 +119,7 @@ def close(m: np.ndarray, converse: np.ndarray, table: np.ndarray, width: int, un
         count -= 1
         queued[i, j] = False
         rij = int(m[i, j])  # constant while (i, j) is revised from: only arcs with k change
-        # The two revisions are written out: a shared per-k helper was not inlined, and the loop ran several times slower.
+        # The two revisions are written out: a shared per-k helper was not inlined (several times slower).
         for k in range(n):
             if k in (i, j):
                 continue
