@@ -16,6 +16,7 @@ nav:
       - ROS bags and motion capture: rosbag.md
       - Grounding: grounding.md
       - Knowledge graph: knowledge-graph.md
+      - SOMA/DUL terms in the store: soma-dul.md
       - Interaction rules: rules.md
       - Abduction: abduction.md
       - Evaluation: evaluation.md
@@ -61,3 +62,6 @@ plugins:
             docstring_style: sphinx
             show_signature_annotations: true
             separate_signature: true
+validation:
+  nav:
+    omitted_files: warn     # with --strict, a page left out of the navigation fails the build
