@@ -22,13 +22,14 @@ Custom SPARQL functions exist only in the embedded store.
 from __future__ import annotations
 
 from collections.abc import Iterable, Mapping
+from typing import Any
 from urllib.parse import urlsplit
 
 import httpx
 import pyoxigraph as ox
 
 from activitykg.kg.locations import is_endpoint
-from activitykg.kg.store import GraphData, StoreError
+from activitykg.kg.store import Function, GraphData, QueryResult, StoreError
 
 #: What a query asks for: SPARQL JSON results for SELECT/ASK, N-Triples for CONSTRUCT/DESCRIBE.
 _QUERY_ACCEPT = f"{ox.QueryResultsFormat.JSON.media_type}, {ox.RdfFormat.N_TRIPLES.media_type};q=0.9"
@@ -82,10 +83,13 @@ class RemoteStore:
 
     # -- HTTP ----------------------------------------------------------------------------------------
 
-    def _send(self, method: str, url: str, what: str, **request: object) -> httpx.Response:
-        """One request; connection failures and error statuses become a :class:`StoreError` saying ``what``."""
+    def _send(self, method: str, url: str, what: str, *, data: Mapping[str, Any] | None = None,
+              content: bytes | None = None, params: Mapping[str, str] | None = None,
+              headers: Mapping[str, str] | None = None) -> httpx.Response:
+        """One request, with a form (``data``) or a body (``content``); connection failures and error statuses
+        become a :class:`StoreError` saying ``what``."""
         try:
-            response = self.client.request(method, url, **request)
+            response = self.client.request(method, url, data=data, content=content, params=params, headers=headers)
         except httpx.HTTPError as err:
             raise StoreError(f"{what}: cannot reach the SPARQL endpoint {url}: {err}") from None
         if response.status_code in (401, 403):
@@ -99,7 +103,10 @@ class RemoteStore:
         """Solutions of a SELECT over the endpoint's own dataset (for the store's bookkeeping)."""
         response = self._send("POST", self.query_url, "query", data={"query": sparql},
                               headers={"Accept": ox.QueryResultsFormat.JSON.media_type})
-        return list(ox.parse_query_results(response.content, format=ox.QueryResultsFormat.JSON))
+        results = ox.parse_query_results(response.content, format=ox.QueryResultsFormat.JSON)
+        if not isinstance(results, ox.QuerySolutions):
+            raise StoreError(f"query: {self.query_url} answered a SELECT query with a boolean")
+        return list(results)
 
     # -- the Store API -------------------------------------------------------------------------------
 
@@ -142,9 +149,9 @@ class RemoteStore:
             self.update(" ; ".join(f"DROP SILENT GRAPH <{g}>" for g in graphs))
 
     def query(self, sparql: str, *, graphs: list[str] | None = None,
-              functions: Mapping[ox.NamedNode, object] | None = None,
+              functions: Mapping[ox.NamedNode, Function] | None = None,
               substitutions: Mapping[str, ox.NamedNode | ox.Literal] | None = None,
-              prefixes: Mapping[str, str] | None = None) -> ox.QuerySolutions | list[ox.Triple] | bool:
+              prefixes: Mapping[str, str] | None = None) -> QueryResult:
         """Run a SPARQL query. Without ``graphs`` the default graph is the union of all named graphs;
         with them, it is their union (``GRAPH`` patterns see every named graph either way).
         ``prefixes`` are declared before the text (a declaration in the text wins); the SPARQL
@@ -168,7 +175,7 @@ class RemoteStore:
                              "neither SPARQL results nor RDF")
         return [quad.triple for quad in ox.parse(response.content, format=rdf_format)]
 
-    def update(self, sparql: str, *, functions: Mapping[ox.NamedNode, object] | None = None) -> None:
+    def update(self, sparql: str, *, functions: Mapping[ox.NamedNode, Function] | None = None) -> None:
         """Run a SPARQL update (one request, which the service applies atomically)."""
         if functions:
             raise StoreError("custom SPARQL functions run only in the embedded store, not through a SPARQL endpoint")

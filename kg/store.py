@@ -15,7 +15,7 @@ atomic).
 from __future__ import annotations
 
 import os
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol
@@ -27,6 +27,13 @@ from activitykg.errors import ActivityKGError
 
 class StoreError(ActivityKGError):
     """The store cannot be opened, or a load or query on it failed; the message says which and why."""
+
+
+#: What a query answers: solutions (SELECT), a boolean (ASK) or triples (CONSTRUCT, DESCRIBE; a list
+#: when they came from a SPARQL endpoint). :func:`solutions` and :func:`ask` take the form they expect.
+QueryResult = ox.QuerySolutions | ox.QueryBoolean | ox.QueryTriples | list[ox.Triple]
+#: A custom SPARQL function: RDF terms in, an RDF term out (``None`` for an error, as SPARQL's own do).
+Function = Callable[..., ox.NamedNode | ox.BlankNode | ox.Literal | ox.Triple | None]
 
 
 def _in_use(folder: Path) -> str:
@@ -75,10 +82,10 @@ class Store(Protocol):
     def replace_graphs(self, data: Iterable[GraphData]) -> None: ...
     def drop_graphs(self, graphs: Iterable[str]) -> None: ...
     def query(self, sparql: str, *, graphs: list[str] | None = None,
-              functions: Mapping[ox.NamedNode, object] | None = None,
+              functions: Mapping[ox.NamedNode, Function] | None = None,
               substitutions: Mapping[str, ox.NamedNode | ox.Literal] | None = None,
-              prefixes: Mapping[str, str] | None = None) -> ox.QuerySolutions | ox.QueryTriples | bool: ...
-    def update(self, sparql: str, *, functions: Mapping[ox.NamedNode, object] | None = None) -> None: ...
+              prefixes: Mapping[str, str] | None = None) -> QueryResult: ...
+    def update(self, sparql: str, *, functions: Mapping[ox.NamedNode, Function] | None = None) -> None: ...
     def dump(self, graph: str, format: ox.RdfFormat = ox.RdfFormat.N_TRIPLES) -> bytes: ...
 
 
@@ -88,18 +95,26 @@ class GraphStore:
     def __init__(self, path: Path | str | None, *, read_only: bool = False) -> None:
         """Open (creating if needed) the store at ``path``; ``None`` makes an in-memory store."""
         self.path = None if path is None else Path(path)
+        self._store: ox.Store | None
         try:
             if self.path is None:
-                self.store = ox.Store()
+                self._store = ox.Store()
             elif read_only:
-                self.store = ox.Store.read_only(str(self.path))
+                self._store = ox.Store.read_only(str(self.path))
             else:
                 self.path.mkdir(parents=True, exist_ok=True)
-                self.store = ox.Store(str(self.path))
+                self._store = ox.Store(str(self.path))
         except OSError as err:
             if self.path is not None and "LOCK" in str(err):
                 raise StoreError(f"cannot open the store at {self.path}: {_in_use(self.path)}") from None
             raise StoreError(f"cannot open the store at {self.path}: {err}") from None
+
+    @property
+    def store(self) -> ox.Store:
+        """The pyoxigraph store; once :meth:`close` has released it, asking for it is a :class:`StoreError`."""
+        if self._store is None:
+            raise StoreError(f"the store at {self.path or 'memory'} is closed")
+        return self._store
 
     def __enter__(self) -> GraphStore:
         return self
@@ -111,7 +126,7 @@ class GraphStore:
         """Release the store's files (RocksDB's lock included) now, not whenever the object is collected:
         an exception's traceback can keep the object alive, and a second handle in the same process on a
         folder still open for writing is not safe. The object is unusable afterwards."""
-        self.store = None
+        self._store = None
 
     def graphs(self) -> list[str]:
         """IRIs of the named graphs, sorted."""
@@ -125,7 +140,7 @@ class GraphStore:
         """Number of triples in one named graph, or of quads in the whole store."""
         if graph is None:
             return len(self.store)
-        (row,) = self.store.query(f"SELECT (COUNT(*) AS ?n) WHERE {{ GRAPH <{graph}> {{ ?s ?p ?o }} }}")
+        (row,) = solutions(self, f"SELECT (COUNT(*) AS ?n) WHERE {{ GRAPH <{graph}> {{ ?s ?p ?o }} }}")
         return int(row["n"].value)
 
     def replace_graphs(self, data: Iterable[GraphData]) -> None:
@@ -162,9 +177,9 @@ class GraphStore:
             self.store.update(" ; ".join(f"DROP SILENT GRAPH <{g}>" for g in graphs))
 
     def query(self, sparql: str, *, graphs: list[str] | None = None,
-              functions: Mapping[ox.NamedNode, object] | None = None,
+              functions: Mapping[ox.NamedNode, Function] | None = None,
               substitutions: Mapping[str, ox.NamedNode | ox.Literal] | None = None,
-              prefixes: Mapping[str, str] | None = None) -> ox.QuerySolutions | ox.QueryTriples | bool:
+              prefixes: Mapping[str, str] | None = None) -> QueryResult:
         """Run a SPARQL query. Without ``graphs`` the default graph is the union of all graphs;
         with them, it is their union (``GRAPH`` patterns see every named graph either way).
 
@@ -172,25 +187,67 @@ class GraphStore:
         text had them in their place (pyoxigraph's SEP-0007 substitution; a SELECT must select
         each of them); ``prefixes`` are prefixes the text may use without declaring them.
         """
-        values = {ox.Variable(name): term for name, term in (substitutions or {}).items()}
+        values: dict[ox.Variable, ox.NamedNode | ox.BlankNode | ox.Literal | ox.Triple] = {
+            ox.Variable(name): term for name, term in (substitutions or {}).items()}
+        # pyoxigraph takes dicts only (a mappingproxy, say, is a TypeError)
+        custom = None if functions is None else dict(functions)
+        declared = None if prefixes is None else dict(prefixes)
         try:
             if graphs is None:
-                return self.store.query(sparql, use_default_graph_as_union=True, custom_functions=functions,
-                                        substitutions=values, prefixes=prefixes)
+                return self.store.query(sparql, use_default_graph_as_union=True, custom_functions=custom,
+                                        substitutions=values, prefixes=declared)
             return self.store.query(sparql, default_graph=[ox.NamedNode(g) for g in graphs],
-                                    custom_functions=functions, substitutions=values, prefixes=prefixes)
+                                    custom_functions=custom, substitutions=values, prefixes=declared)
         except SyntaxError as err:
             raise StoreError(f"the query is not valid SPARQL: {err}") from None
         except RuntimeError as err:  # pyoxigraph's answer to a substitution the query cannot take
             raise StoreError(f"the query cannot take these parameters: {err}") from None
 
-    def update(self, sparql: str, *, functions: Mapping[ox.NamedNode, object] | None = None) -> None:
+    def update(self, sparql: str, *, functions: Mapping[ox.NamedNode, Function] | None = None) -> None:
         """Run a SPARQL update as one transaction."""
         try:
-            self.store.update(sparql, custom_functions=functions)
+            self.store.update(sparql, custom_functions=None if functions is None else dict(functions))
         except SyntaxError as err:
             raise StoreError(f"the update is not valid SPARQL: {err}") from None
 
     def dump(self, graph: str, format: ox.RdfFormat = ox.RdfFormat.N_TRIPLES) -> bytes:
         """One named graph serialised (N-Triples by default)."""
-        return self.store.dump(format=format, from_graph=ox.NamedNode(graph))
+        # pyoxigraph's stub: dump returns bytes when given no output (None only after writing to one)
+        return self.store.dump(format=format, from_graph=ox.NamedNode(graph))  # type: ignore[return-value]
+
+
+def solutions(store: Store, sparql: str, *, graphs: list[str] | None = None,
+              substitutions: Mapping[str, ox.NamedNode | ox.Literal] | None = None,
+              prefixes: Mapping[str, str] | None = None) -> ox.QuerySolutions:
+    """The solutions of a SELECT query, run with :meth:`Store.query`'s options; a query of another form
+    is a :class:`StoreError` saying which form it is."""
+    result = store.query(sparql, graphs=graphs, substitutions=substitutions, prefixes=prefixes)
+    if not isinstance(result, ox.QuerySolutions):
+        raise StoreError(f"expected a SELECT query, got {_form(result)}: {_abridged(sparql)}")
+    return result
+
+
+def ask(store: Store, sparql: str, *, graphs: list[str] | None = None,
+        substitutions: Mapping[str, ox.NamedNode | ox.Literal] | None = None,
+        prefixes: Mapping[str, str] | None = None) -> bool:
+    """The answer of an ASK query, run with :meth:`Store.query`'s options; a query of another form is a
+    :class:`StoreError` saying which form it is."""
+    result = store.query(sparql, graphs=graphs, substitutions=substitutions, prefixes=prefixes)
+    if not isinstance(result, ox.QueryBoolean):
+        raise StoreError(f"expected an ASK query, got {_form(result)}: {_abridged(sparql)}")
+    return bool(result)
+
+
+def _form(result: QueryResult) -> str:
+    """The form of query that answers with ``result``, for messages."""
+    if isinstance(result, ox.QuerySolutions):
+        return "a SELECT query"
+    if isinstance(result, ox.QueryBoolean):
+        return "an ASK query"
+    return "a CONSTRUCT or DESCRIBE query"
+
+
+def _abridged(sparql: str) -> str:
+    """A query's text on one line, cut to what a message can show."""
+    text = " ".join(sparql.split())
+    return text[:200] + ("…" if len(text) > 200 else "")
