@@ -32,7 +32,8 @@ from activitykg.grounding.calculi.rcc import RCC5_OF_RCC8
 from activitykg.kg.ntriples import double, integer, iri, lines
 from activitykg.kg.populate import BEGIN, END, END_FRAME, INDIVIDUAL, START_FRAME, A
 from activitykg.kg.qualitative import SPATIAL, TEMPORAL, Derived, Fact, Times
-from activitykg.kg.store import GraphData, GraphStore, Store
+from activitykg.kg.store import GraphData, GraphStore, Store, solutions
+from activitykg.kg.tbox import Term
 from activitykg.ontology.namespaces import AKG, PREFIXES, PROV, UnknownTerm, closure_graph, relation_name, relation_term
 
 
@@ -109,7 +110,7 @@ def relation_bits(term: str, where: str) -> tuple[str, int]:
     return network, named_calculus(network).relation(members)
 
 
-def _number(term: ox.Literal | None, where: str = "") -> float | None:
+def _number(term: Term | None, where: str = "") -> float | None:
     """Seconds as a float; a value that is no number is an error naming where it is."""
     if term is None:
         return None
@@ -122,15 +123,15 @@ def _number(term: ox.Literal | None, where: str = "") -> float | None:
 def _asserted(store: Store, graphs: list[str]) -> list[tuple[str, Fact]]:
     """The asserted constraints of the graphs, each with the network it belongs to."""
     found: dict[str, dict[str, set]] = defaultdict(lambda: defaultdict(set))
-    for row in store.query(_CONSTRAINTS, graphs=graphs, prefixes=PREFIXES):
-        c = found[row["c"].value]
+    for row in solutions(store, _CONSTRAINTS, graphs=graphs, prefixes=PREFIXES):
+        seen = found[row["c"].value]
         for key in ("s", "o", "when", "b", "e", "r"):
             if row[key] is not None:
-                c[key].add(row[key])
+                seen[key].add(row[key])
     facts = []
     for name, values in sorted(found.items()):
         where = f"constraint <{name}>"
-        c: dict[str, object] = {}
+        c: dict[str, Term] = {}
         for key, prop in (("s", "akg:constraintSubject"), ("o", "akg:constraintObject"),
                           ("when", "akg:appliesIn / akg:appliesAt"), ("b", "soma:hasIntervalBegin"),
                           ("e", "soma:hasIntervalEnd")):
@@ -141,10 +142,10 @@ def _asserted(store: Store, graphs: list[str]) -> list[tuple[str, Fact]]:
         for key, prop in (("s", "akg:constraintSubject"), ("o", "akg:constraintObject")):
             if key not in c:
                 raise ConstraintError(f"{where}: has no {prop}")
-        c["relations"] = {r.value for r in values["r"]}
-        if not c["relations"]:
+        relations = {r.value for r in values["r"]}
+        if not relations:
             raise ConstraintError(f"{where}: has no akg:allowsRelation (give the relations that may hold)")
-        parts = [relation_bits(r, where) for r in sorted(c["relations"])]
+        parts = [relation_bits(r, where) for r in sorted(relations)]
         networks = {n for n, _ in parts}
         if len(networks) > 1:
             raise ConstraintError(f"{where}: mixes relations of {' and '.join(sorted(networks))}; "
@@ -171,7 +172,7 @@ def _fluents(store: Store, graphs: list[str], frames: dict[float, int]) -> list[
     classes = {str(relation_term(r.name)): calc.relation(r.members or (r.symbol,)) for r in family(SPATIAL).relations}
     facts = []
     query = _FLUENTS.format(classes=" ".join(iri(c) for c in classes))
-    for row in store.query(query, graphs=graphs, prefixes=PREFIXES):
+    for row in solutions(store, query, graphs=graphs, prefixes=PREFIXES):
         begin, end = float(row["b"].value), float(row["e"].value)
         if row["bf"] is not None:
             frames[begin], frames[end] = int(row["bf"].value), int(row["ef"].value)
@@ -186,7 +187,8 @@ def _times(store: Store, graphs: list[str], nodes: Iterable[str], network: str) 
     times: dict[str, Times] = dict.fromkeys(nodes, (None, None))
     if not nodes:
         return times
-    for row in store.query(_TIMES.format(nodes=" ".join(iri(n) for n in nodes)), graphs=graphs, prefixes=PREFIXES):
+    for row in solutions(store, _TIMES.format(nodes=" ".join(iri(n) for n in nodes)), graphs=graphs,
+                         prefixes=PREFIXES):
         node = row["node"].value
         begin, end = _number(row["b"], f"<{node}>"), _number(row["e"], f"<{node}>")
         if begin is None and end is None:
@@ -215,7 +217,8 @@ def parse_assertions(data: bytes, source: str, graph: str) -> tuple[bytes, list[
         triples = list(ox.parse(prologue.encode() + data, format=ox.RdfFormat.TURTLE, base_iri=f"{graph}/"))
     except SyntaxError as err:
         raise ConstraintError(f"{source}: not valid Turtle: {err}") from None
-    ntriples = ox.serialize(triples, format=ox.RdfFormat.N_TRIPLES)
+    # pyoxigraph's stub: serialize returns bytes when given no output (None only after writing to one)
+    ntriples: bytes = ox.serialize(triples, format=ox.RdfFormat.N_TRIPLES)  # type: ignore[assignment]
     with GraphStore(None) as scratch:
         scratch.replace_graphs([GraphData(graph, ntriples)])
         try:
@@ -234,7 +237,7 @@ def unknown_nodes(store: Store, graphs: list[str], nodes: Iterable[str]) -> list
     if not nodes:
         return []
     query = f"SELECT DISTINCT ?node WHERE {{ VALUES ?node {{ {' '.join(iri(n) for n in nodes)} }} ?node ?p ?o }}"
-    known = {row["node"].value for row in store.query(query, graphs=graphs)}
+    known = {row["node"].value for row in solutions(store, query, graphs=graphs)}
     return [n for n in nodes if n not in known]
 
 
@@ -255,7 +258,7 @@ def read(store: Store, graphs: list[str]) -> GraphFacts:
     for network, asserted in facts.temporal.items():
         nodes = {n for f in asserted for n in (f.source, f.target)}
         if network == "allen" and asserted:
-            nodes |= {row["action"].value for row in store.query(_ACTIONS, graphs=graphs, prefixes=PREFIXES)}
+            nodes |= {row["action"].value for row in solutions(store, _ACTIONS, graphs=graphs, prefixes=PREFIXES)}
         facts.times[network] = _times(store, graphs, nodes, network)
     return facts
 
@@ -265,7 +268,7 @@ def labels(store: Store, graphs: list[str], nodes: Iterable[str]) -> dict[str, s
     nodes = sorted(set(nodes))
     if not nodes:
         return {}
-    rows = store.query(_LABELS.format(nodes=" ".join(iri(n) for n in nodes)), graphs=graphs, prefixes=PREFIXES)
+    rows = solutions(store, _LABELS.format(nodes=" ".join(iri(n) for n in nodes)), graphs=graphs, prefixes=PREFIXES)
     return {row["node"].value: row["label"].value for row in rows}
 
 
@@ -297,7 +300,7 @@ def _derived_triples(graph: str, derived: Sequence[Derived],
             yield node, iri(AKG.allowsRelation), iri(term)
         for premise in d.premises:
             yield node, iri(PROV.wasDerivedFrom), iri(premise)
-        if d.begin is None:
+        if d.begin is None or d.end is None:  # a relation that holds throughout (both are None then)
             continue
         point = d.begin == d.end
         when = iri(f"{derived_iri(graph, d)}/interval")

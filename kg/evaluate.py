@@ -40,7 +40,7 @@ from activitykg.errors import ActivityKGError, ConfigError, RecordingError
 from activitykg.grounding.config import read_toml
 from activitykg.grounding.readers import kit, read
 from activitykg.grounding.recording import Recording
-from activitykg.kg.store import GraphStore
+from activitykg.kg.store import GraphStore, solutions
 from activitykg.ontology.namespaces import AKG, DUL, RDF, RDFS, SOMA
 
 #: Where the mapping files live (shipped inside the kg package).
@@ -98,7 +98,7 @@ def load_mapping(name_or_path: str | Path) -> Mapping:
         try:
             if prefix != "akg":
                 raise AttributeError(name)
-            term = AKG[name]
+            term: str = AKG[name]  # annotated, so that mypy does not read AKG[name] as a generic type
         except (AttributeError, KeyError):  # KeyError: rdflib's answer to names such as _NS
             raise ConfigError(f"{path}: actions.{key}: is not a task class of the ontology (expected akg:Name, "
                               "e.g. akg:Pouring)") from None
@@ -119,7 +119,7 @@ class Detected:
 
 def detected(store: GraphStore, graph: str, mapping: Mapping) -> list[Detected]:
     """The interactions of one recording graph that the mapping scores, with their hand (its name) and frames."""
-    rows = store.query(f"""
+    rows = solutions(store, f"""
         SELECT ?class ?hand ?first ?last WHERE {{
           GRAPH <{graph}> {{
             ?action <{RDF.type}> <{DUL.Action}> ; <{DUL.executesTask}> ?task ;

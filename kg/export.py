@@ -33,6 +33,7 @@ import json
 from collections.abc import Iterator
 from dataclasses import dataclass
 from datetime import UTC, datetime, timedelta
+from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -41,7 +42,7 @@ import pyoxigraph as ox
 from activitykg import ontology
 from activitykg.errors import ActivityKGError
 from activitykg.kg.classification import inferred
-from activitykg.kg.store import Store
+from activitykg.kg.store import Store, solutions
 from activitykg.ontology.namespaces import (
     AKG,
     DUL,
@@ -105,7 +106,7 @@ class Export:
 
 def recordings(store: Store) -> dict[str, str]:
     """The recording graphs of a store: graph IRI → recording id (its ``rdfs:label``)."""
-    rows = store.query(_RECORDINGS)
+    rows = solutions(store, _RECORDINGS)
     return {row["graph"].value: (row["label"].value if row["label"] else row["graph"].value) for row in rows}
 
 
@@ -135,10 +136,13 @@ def export(store: Store, graphs: list[str], format: str) -> Export:
                 data.bulk_load(store.dump(name), ox.RdfFormat.N_TRIPLES)
         triples += (quad.triple for quad in data.quads_for_pattern(None, None, None, ox.DefaultGraph()))
     header = _header(graphs, format, triples)
-    actions = sum(1 for t in triples if t.predicate.value == str(RDF.type) and t.object.value == str(DUL.Action))
+    a, action = ox.NamedNode(str(RDF.type)), ox.NamedNode(str(DUL.Action))
+    actions = sum(1 for t in triples if t.predicate == a and t.object == action)
     # Sorted by subject, so that RDF/XML and Turtle describe each individual in one place.
     triples.sort(key=lambda t: (str(t.subject), str(t.predicate), str(t.object)))
-    body = ox.serialize([*header, *triples], format=FORMATS[format], prefixes=_PREFIXES)
+    # pyoxigraph's stub: serialize returns bytes when given no output (None only after writing to one)
+    body: bytes = ox.serialize([*header, *triples], format=FORMATS[format],  # type: ignore[assignment]
+                               prefixes=_PREFIXES)
     return Export(body, format, tuple(graphs), len(header) + len(triples), actions)
 
 
@@ -178,7 +182,8 @@ def _header(graphs: list[str], format: str, triples: list[ox.Triple]) -> list[ox
     imports = [ONTOLOGY]
     if format == "neem":
         imports += [SOMA_ONTOLOGY, DUL_ONTOLOGY]
-        used = {t.object.value for t in triples if t.predicate.value == str(RDF.type)}
+        used = {t.object.value for t in triples
+                if t.predicate.value == str(RDF.type) and isinstance(t.object, ox.NamedNode)}
         if used & {str(c) for c in SOMA_HOME_CLASSES}:
             imports.append(SOMA_HOME_ONTOLOGY)
     header = [ox.Triple(doc, ox.NamedNode(str(RDF.type)), ox.NamedNode(str(OWL.Ontology)))]
@@ -231,7 +236,7 @@ def tf_documents(recording: Recording, graph: str, config: GroundingConfig | Non
             sequence += 1
 
 
-def write_tf(documents: Iterator[dict], path) -> int:
+def write_tf(documents: Iterator[dict], path: str | Path) -> int:
     """Write tf documents as JSON lines (``mongoimport --collection tf``); return how many."""
     count = 0
     with open(path, "w", encoding="utf-8") as out:

@@ -21,7 +21,7 @@ import pyoxigraph as ox
 
 import activitykg.queries
 from activitykg.errors import ActivityKGError
-from activitykg.kg.store import Store, StoreError
+from activitykg.kg.store import QueryResult, Store, StoreError, solutions
 from activitykg.ontology.namespaces import PREFIXES, XSD, UnknownTerm, relation_term
 
 _HEADER = re.compile(r"^#\s*([a-z]+)\s*:\s*(.*?)\s*$")
@@ -52,7 +52,8 @@ class NamedQuery:
     @property
     def body(self) -> str:
         """The text after its prologue (comments, ``PREFIX`` and ``BASE`` declarations)."""
-        return self.text[PROLOGUE.match(self.text).end():]
+        # PROLOGUE matches at the start of every text (an empty prologue at least): its first match is the prologue.
+        return PROLOGUE.sub("", self.text, count=1)
 
     @property
     def is_update(self) -> bool:
@@ -205,8 +206,8 @@ def graphs_named(store: Store, names: list[str]) -> list[str] | None:
     if not names:
         return None
     existing = store.graphs()
-    recordings = {row["name"].value: row["graph"].value for row in store.query(
-        "SELECT ?graph ?name WHERE { GRAPH ?graph { ?graph a akg:Recording ; rdfs:label ?name } }",
+    recordings = {row["name"].value: row["graph"].value for row in solutions(
+        store, "SELECT ?graph ?name WHERE { GRAPH ?graph { ?graph a akg:Recording ; rdfs:label ?name } }",
         prefixes=PREFIXES)}
     chosen = []
     for name in names:
@@ -221,7 +222,7 @@ def graphs_named(store: Store, names: list[str]) -> list[str] | None:
 
 
 def run(store: Store, query: NamedQuery, values: dict[str, ox.NamedNode | ox.Literal],
-        graphs: list[str] | None = None) -> ox.QuerySolutions | ox.QueryBoolean | ox.QueryTriples | list[ox.Triple]:
+        graphs: list[str] | None = None) -> QueryResult:
     """Evaluate a query of the library (or a file) on the store; a bad query is a :class:`QueryError`."""
     if query.is_update:
         raise QueryError(f"{query.path or query.name}: is a SPARQL update; `activitykg query` only reads "

@@ -31,7 +31,7 @@ from activitykg.grounding.readers import read
 from activitykg.grounding.recording import Recording
 from activitykg.kg import classification, rules
 from activitykg.kg.populate import populate
-from activitykg.kg.store import GraphData, GraphStore, Store
+from activitykg.kg.store import GraphData, GraphStore, Store, ask
 from activitykg.kg.tbox import ontology_ntriples
 from activitykg.ontology.namespaces import DEFAULT_BASE, ONTOLOGY, OWL, RecordingIRIs
 
@@ -147,8 +147,7 @@ def install_ontology(store: Store) -> bool:
     comes parsed by pyoxigraph (:func:`activitykg.kg.tbox.ontology_ntriples`), not by rdflib (slower).
     """
     graph = str(ONTOLOGY)
-    current = store.query(f"ASK {{ GRAPH <{graph}> {{ <{graph}> <{OWL.versionInfo}> \"{ontology.VERSION}\" }} }}")
-    if current:
+    if ask(store, f"ASK {{ GRAPH <{graph}> {{ <{graph}> <{OWL.versionInfo}> \"{ontology.VERSION}\" }} }}"):
         return False
     store.replace_graphs([GraphData(graph, ontology_ntriples())])
     return True

@@ -27,7 +27,7 @@ from activitykg.grounding.plots import timeline as draw_timeline
 from activitykg.grounding.recording import Kind, Recording
 from activitykg.kg.evaluate import Evaluation, Mapping
 from activitykg.kg.named_queries import library, readable
-from activitykg.kg.store import Store
+from activitykg.kg.store import Store, solutions
 from activitykg.ontology.namespaces import TASKS
 
 #: Interaction label of each task class (the first label :data:`activitykg.ontology.namespaces.TASKS` gives it).
@@ -57,7 +57,7 @@ def interactions(store: Store, recording: str) -> list[Interaction]:
     """
     query = library()["interactions"].text
     found: dict[str, Interaction] = {}
-    for row in store.query(query, substitutions={"recording": ox.Literal(recording)}):
+    for row in solutions(store, query, substitutions={"recording": ox.Literal(recording)}):
         task = row["task"].value
         found.setdefault(row["interaction"].value, Interaction(
             row["interaction"].value, task, LABELS.get(task) or readable(row["task"]), _value(row["agent"]),

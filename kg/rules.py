@@ -25,7 +25,7 @@ from dataclasses import dataclass, field
 from activitykg.errors import ActivityKGError
 from activitykg.kg.named_queries import NamedQuery
 from activitykg.kg.named_queries import rules as rule_library
-from activitykg.kg.store import GraphStore, StoreError
+from activitykg.kg.store import GraphStore, StoreError, solutions
 from activitykg.ontology.namespaces import DUL, RDF, TASKS
 
 #: Rounds after which a rule set that still adds triples is a bug in a rule (a chain of rules
@@ -107,7 +107,7 @@ def run(store: GraphStore, graph: str, rules: Sequence[NamedQuery] | None = None
 
 def interactions(store: GraphStore, graph: str) -> dict[str, int]:
     """Interactions in one graph per interaction label (a task class's label of :data:`TASKS`)."""
-    rows = store.query(f"""
+    rows = solutions(store, f"""
         SELECT ?class (COUNT(DISTINCT ?action) AS ?n) WHERE {{
           GRAPH <{graph}> {{ ?action <{RDF.type}> <{DUL.Action}> ; <{DUL.executesTask}> ?task .
                              ?task <{RDF.type}> ?class }}

@@ -31,7 +31,7 @@ from activitykg.errors import ConfigError
 from activitykg.kg.cli.common import StoreOption, errors
 from activitykg.kg.locations import DEFAULT_STORE, open_store
 from activitykg.kg.named_queries import graphs_named
-from activitykg.kg.store import GraphData, Store, StoreError
+from activitykg.kg.store import GraphData, Store, StoreError, solutions
 from activitykg.ontology.namespaces import PREFIXES, asserted_graph
 
 if TYPE_CHECKING:
@@ -147,7 +147,7 @@ def _datasets(store: Store, graphs: list[str] | None) -> list[list[str]]:
 
     if graphs:
         return [with_asserted(list(dict.fromkeys(graphs_named(store, graphs) or [])))]
-    found = [row["g"].value for row in store.query(_REASONABLE_GRAPHS, prefixes=PREFIXES)]
+    found = [row["g"].value for row in solutions(store, _REASONABLE_GRAPHS, prefixes=PREFIXES)]
     kept_with_their_recording = {str(asserted_graph(g)) for g in found}
     return [with_asserted([g]) for g in found if g not in kept_with_their_recording]
 

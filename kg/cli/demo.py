@@ -20,7 +20,7 @@ from activitykg.kg import classification
 from activitykg.kg.cli.common import ClassifierOption, console, show_table
 from activitykg.kg.locations import open_store
 from activitykg.kg.named_queries import library, readable
-from activitykg.kg.store import GraphStore, Store
+from activitykg.kg.store import GraphStore, Store, solutions
 from activitykg.ontology.namespaces import AKG, ONTOLOGY, RDF, RDFS, TASKS, inferred_graph
 
 if TYPE_CHECKING:
@@ -75,8 +75,8 @@ def demo(
 def report(store: Store, graph: str, recording: Recording, *, seconds: float, fluents: int, reasoned: bool,
            variant: str) -> None:
     """Print the narrative, the interactions against the ground truth, and the unsafe passing-overs."""
-    rows = list(store.query(library()["interactions"].text, graphs=[graph],
-                            substitutions={"recording": ox.Literal(recording.id)}))
+    rows = list(solutions(store, library()["interactions"].text, graphs=[graph],
+                          substitutions={"recording": ox.Literal(recording.id)}))
     console.print(f"[bold]{recording.id}[/bold]: {len(recording.entities)} tracked entities, {recording.n_frames} "
                   f"frames ({recording.duration:.1f} s); {fluents} fluents and {len(rows)} interactions in "
                   f"{seconds:.1f} s")
@@ -89,11 +89,12 @@ def report(store: Store, graph: str, recording: Recording, *, seconds: float, fl
         table.add_column(column, justify="left" if column == "interaction" else "right")
     rate = recording.source.rate or 30.0
     narrower = _narrower_tasks(store)
+    segments = recording.ground_truth.segments if recording.ground_truth is not None else []
     for r in rows:
         begin, end = float(r["begin"].value), float(r["end"].value)
         # A ground-truth passing-over is a passing: compare with every segment of the task or a narrower one.
         kinds = {r["task"].value} | narrower.get(r["task"].value, set())
-        same = [s for s in recording.ground_truth.segments if str(TASKS.get(s.label)) in kinds]
+        same = [s for s in segments if str(TASKS.get(s.label)) in kinds]
         closest = min(same, key=lambda s: abs(s.start_frame / rate - begin) + abs(s.end_frame / rate - end),
                       default=None)
         truth = f"{closest.start_frame / rate:.2f}–{closest.end_frame / rate:.2f}" if closest else "—"
@@ -102,8 +103,8 @@ def report(store: Store, graph: str, recording: Recording, *, seconds: float, fl
     if not reasoned:
         console.print("(no classifier: run with --classifier rl to classify unsafe passing-overs)")
         return
-    unsafe = list(store.query(f"SELECT ?label WHERE {{ GRAPH <{inferred_graph(graph)}> {{ ?a <{RDF.type}> "
-                              f"<{AKG.UnsafePassingOver}> }} GRAPH <{graph}> {{ ?a <{RDFS.label}> ?label }} }}"))
+    unsafe = list(solutions(store, f"SELECT ?label WHERE {{ GRAPH <{inferred_graph(graph)}> {{ ?a <{RDF.type}> "
+                            f"<{AKG.UnsafePassingOver}> }} GRAPH <{graph}> {{ ?a <{RDFS.label}> ?label }} }}"))
     for r in unsafe:
         console.print(f"[bold red]unsafe passing-over:[/bold red] {r['label'].value} — the cup is full of liquid "
                       "and passes over the laptop")
@@ -114,8 +115,8 @@ def report(store: Store, graph: str, recording: Recording, *, seconds: float, fl
 def _narrower_tasks(store: Store) -> dict[str, set[str]]:
     """Task class → its subclasses, from the ontology's graph."""
     found: dict[str, set[str]] = {}
-    for row in store.query(f"SELECT ?narrow ?broad WHERE {{ GRAPH <{ONTOLOGY}> {{ ?narrow <{RDFS.subClassOf}>+ ?broad "
-                           f"}} }}"):
+    for row in solutions(store, f"SELECT ?narrow ?broad WHERE {{ GRAPH <{ONTOLOGY}> {{ ?narrow <{RDFS.subClassOf}>+ "
+                                f"?broad }} }}"):
         found.setdefault(row["broad"].value, set()).add(row["narrow"].value)
     return found
 

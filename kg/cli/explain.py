@@ -21,10 +21,13 @@ from activitykg.kg.store import Store
 
 
 def _rows(store: Store, name: str, interaction: ox.NamedNode) -> list[ox.QuerySolution]:
-    """The solutions of the named query ``name`` for one interaction."""
+    """The solutions of the named query ``name`` (a SELECT) for one interaction."""
     query = library()[name]
     (parameter,) = query.params
-    return list(run(store, query, {parameter: interaction}))
+    result = run(store, query, {parameter: interaction})
+    if not isinstance(result, ox.QuerySolutions):
+        raise QueryError(f"{query.path or query.name}: is not a SELECT query, whose solutions explain lists")
+    return list(result)
 
 
 def explain_command(

@@ -86,6 +86,7 @@ def timeline_command(
     store = GraphStore(None)
     load_into(store, built)
     found = interactions(store, built.recording)
+    assert built.fluent_table is not None  # build() keeps the table; only a worker's summary goes without it
     figure = timeline(rec, built.fluent_table, found, relations=chosen, entities=names(entities), mapping=vocabulary,
                       size=(width, height))
     with written(out) as (partial,):

@@ -42,7 +42,9 @@ def print_result(result: ox.QuerySolutions | ox.QueryBoolean | ox.QueryTriples |
                 "a SELECT query returns solutions"
             raise QueryError(f"--format {format}: {answer} (formats: table, {', '.join(RESULT_FORMATS)})")
         if format in RESULT_FORMATS:
-            sys.stdout.write(result.serialize(format=RESULT_FORMATS[format]).decode("utf-8"))
+            # pyoxigraph's stub: serialize returns bytes when given no output (None only after writing to one)
+            results: bytes = result.serialize(format=RESULT_FORMATS[format])  # type: ignore[assignment]
+            sys.stdout.write(results.decode("utf-8"))
         elif isinstance(result, ox.QueryBoolean):
             console.print("yes" if result else "no")
         else:
@@ -54,7 +56,10 @@ def print_result(result: ox.QuerySolutions | ox.QueryBoolean | ox.QueryTriples |
         raise QueryError(f"--format {format}: a CONSTRUCT or DESCRIBE query returns triples "
                          f"(formats: table, {', '.join(TRIPLE_FORMATS)})")
     if format in TRIPLE_FORMATS:
-        sys.stdout.write(ox.serialize(triples, format=TRIPLE_FORMATS[format], prefixes=PREFIXES).decode("utf-8"))
+        # pyoxigraph's stub, as above
+        document: bytes = ox.serialize(triples, format=TRIPLE_FORMATS[format],  # type: ignore[assignment]
+                                       prefixes=PREFIXES)
+        sys.stdout.write(document.decode("utf-8"))
         return
     print_table(["subject", "predicate", "object"],
                 [[readable(t.subject), readable(t.predicate), readable(t.object)] for t in triples])
