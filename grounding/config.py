@@ -318,7 +318,7 @@ def _value(hint: Any, value: Any, source: str, where: str) -> Any:
     def wrong(expected: str) -> ConfigError:
         return ConfigError(f"{source}: {where}: is {value!r} (expected {expected})")
 
-    if dataclasses.is_dataclass(hint):
+    if isinstance(hint, type) and dataclasses.is_dataclass(hint):  # a dataclass, not an instance of one
         return hint(**_convert(hint, value, source, f"{where}."))
     if hint is bool:
         if not isinstance(value, bool):

@@ -154,7 +154,8 @@ class FluentTable:
                            *(getattr(self, c)[rows] for c in ("relation", "subject", "object", "start_frame",
                                                                 "end_frame", "start_time", "end_time")))
 
-    def holds_at(self, relation: str, subject: str, object: str = "", at: float | np.ndarray = 0.0) -> np.ndarray:
+    def holds_at(self, relation: str, subject: str, object: str = "",
+                 at: float | np.ndarray = 0.0) -> np.bool_ | np.ndarray:
         """``holds-at(relation(subject, object), t)`` for time(s) ``at`` in seconds: a bool (array).
 
         True when ``t`` lies in one of the relation's intervals for that subject and object
@@ -232,7 +233,7 @@ class FluentTable:
             import pyarrow.parquet as pq
 
             data = pq.read_table(path).to_pydict()
-            rows = list(zip(*(data[c] for c in COLUMNS), strict=True))
+            rows: list[Sequence] = list(zip(*(data[c] for c in COLUMNS), strict=True))
         elif path.suffix == ".csv":
             with open(path, newline="", encoding="utf-8") as file:
                 reader = csv.reader(file)

@@ -12,6 +12,7 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
+from rdflib import URIRef
 
 from activitykg.grounding.fluents import FluentTable
 from activitykg.grounding.histories import Histories
@@ -76,7 +77,7 @@ def entity_class(entity: KGEntity) -> str:
     return KIND_CLASSES[str(entity.kind)]
 
 
-def interval_triples(owner: str, start_frame: int, end_frame: int, start_time: float, end_time: float, *,
+def interval_triples(owner: URIRef, start_frame: int, end_frame: int, start_time: float, end_time: float, *,
                      action: bool = False) -> Iterator[Triple]:
     """The time of a fluent (``holdsIn``/``holdsAt``) or an action (``occursIn``/``occursAt``): a
     ``TimeInterval``, or a ``TimePoint`` when it spans one frame, at ``<owner>/interval``."""

@@ -99,7 +99,7 @@ def module_header(module: str, title: str, description: str, imports: list[str])
     ])
 
 
-def _time(iri) -> str:
+def _time(iri: str) -> str:
     return f"time:{iri.removeprefix(str(TIME))}"
 
 

@@ -130,12 +130,13 @@ def read(path: Path, *, rate: float = DEFAULT_RATE, ground_truth: Path | None = 
         except OverflowError:  # an integer beyond any float: found row by row below
             numeric[:] = [all(_fits(v) for v in (*row, score)) for row, score in zip(corners, certainty, strict=True)]
     with np.errstate(invalid="ignore"):  # NaN compares false and is reported as not finite below
-        bad = ~numeric if values is None else (
+        bad = ~numeric if values is None or scores is None else (
             ~np.isfinite(values).all(axis=(1, 2)) | (np.abs(values) > MAX_COORDINATE).any(axis=(1, 2))
             | (values[:, 1] < values[:, 0]).any(axis=1) | ~((scores >= 0) & (scores <= 1)))
-    for row in np.flatnonzero(bad):
-        t, i = origin[row]
+    for bad_row in np.flatnonzero(bad):
+        t, i = origin[bad_row]
         _check_object(load_json(numbered[t][1])[i], numbered[t][1], i, classes)
+    assert values is not None and scores is not None  # None only if some row is bad, for which _check_object raised
 
     n, k = len(frames), len(names)
     pos = np.array([t for t, _ in origin], dtype=np.int64)

@@ -49,6 +49,8 @@ from activitykg.ontology.namespaces import DEFAULT_BASE, checked_base
 from activitykg.outputs import written
 
 if TYPE_CHECKING:
+    from rich.console import JustifyMethod
+
     from activitykg.kg.distributed import DaskCluster
     from activitykg.kg.pipeline import Endpoint, Settings
 
@@ -64,6 +66,7 @@ def default_workers() -> int:
 def summary(table: FluentTable) -> Table:
     """Per relation: intervals and their total duration."""
     out = Table(show_edge=False, header_style="bold")
+    justify: JustifyMethod
     for column, justify in (("relation", "left"), ("intervals", "right"), ("total s", "right")):
         out.add_column(column, justify=justify)
     for name, (count, seconds) in sorted(table.counts().items()):
