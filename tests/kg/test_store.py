@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+from types import MappingProxyType
+
 import pytest
 
-from activitykg.kg.store import GraphData, GraphStore, StoreError
+from activitykg.kg.store import GraphData, GraphStore, StoreError, ask, solutions
 
 G1, G2 = "https://example.org/recording/a", "https://example.org/recording/b"
 
@@ -47,6 +49,25 @@ def test_queries_over_the_union_or_one_graph(store):
     assert int(next(iter(store.query(count, graphs=[G2])))["n"].value) == 3
     with pytest.raises(StoreError, match="not valid SPARQL"):
         store.query("SELECT WHERE {")
+
+
+def test_solutions_and_ask_take_the_form_they_expect(store):
+    store.replace_graphs([GraphData(G1, triples("a", 5))])
+    prefixes = MappingProxyType({"ex": "https://example.org/"})  # any mapping, not only a dict
+    (row,) = solutions(store, "SELECT (COUNT(*) AS ?n) WHERE { ?s ex:p ?o }", graphs=[G1], prefixes=prefixes)
+    assert int(row["n"].value) == 5
+    assert ask(store, "ASK { ?s ex:p ?o }", prefixes=prefixes)
+    assert not ask(store, "ASK { ?s ex:q ?o }", prefixes=prefixes)
+    with pytest.raises(StoreError, match="expected a SELECT query, got an ASK query: ASK"):
+        solutions(store, "ASK { ?s ?p ?o }")
+    with pytest.raises(StoreError, match="expected an ASK query, got a CONSTRUCT or DESCRIBE query"):
+        ask(store, "CONSTRUCT WHERE { ?s ?p ?o }")
+
+
+def test_a_closed_store_says_so(store):
+    store.close()
+    with pytest.raises(StoreError, match="is closed"):
+        store.graphs()
 
 
 def test_drop_and_dump(store):
