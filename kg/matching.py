@@ -14,7 +14,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 
 from activitykg.grounding.recording import Recording, Segment
-from activitykg.kg.store import GraphStore
+from activitykg.kg.store import GraphStore, solutions
 from activitykg.ontology.namespaces import AKG, DUL, RDF, RDFS, SOMA, TASKS
 
 #: "within 0.2 s", allowing for the rounding of frame times (six frames at 30 Hz).
@@ -39,7 +39,7 @@ class Found:
 def found_interactions(store: GraphStore, graph: str) -> list[Found]:
     """Every interaction of one recording graph, with its effector, patient, time, roles and label."""
     found = []
-    for row in store.query(f"""
+    for row in solutions(store, f"""
             SELECT ?action ?hand ?patient ?begin ?end ?label (GROUP_CONCAT(STR(?class)) AS ?classes) WHERE {{
               GRAPH <{graph}> {{
                 ?action a <{DUL.Action}> ; <{DUL.executesTask}>/<{RDF.type}> ?class ; <{RDFS.label}> ?label ;
@@ -50,7 +50,7 @@ def found_interactions(store: GraphStore, graph: str) -> list[Found]:
         classes = set(row["classes"].value.split())
         task = str(AKG.PassingOver) if str(AKG.PassingOver) in classes else \
             sorted(classes & {str(t) for t in TASKS.values()})[0]
-        roles = frozenset((role, r["name"].value) for role, prop in ROLES.items() for r in store.query(
+        roles = frozenset((role, r["name"].value) for role, prop in ROLES.items() for r in solutions(store,
             f"SELECT ?name WHERE {{ GRAPH <{graph}> {{ <{row['action'].value}> <{prop}>/<{RDFS.label}> ?name }} }}"))
         found.append(Found(task, row["hand"].value, row["patient"].value, float(row["begin"].value),
                            float(row["end"].value), roles, row["label"].value))
