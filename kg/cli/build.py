@@ -37,6 +37,7 @@ from activitykg.kg.cli.common import (
     RateOption,
     ShowConfigOption,
     StoreOption,
+    UnitsOption,
     console,
     effective_config,
     errors,
@@ -81,6 +82,7 @@ def build_command(
     format: FormatOption = None,
     rate: RateOption = None,
     bodies: BodiesOption = None,
+    units: UnitsOption = None,
     store: StoreOption = str(DEFAULT_STORE),
     config_file: ConfigOption = None,
     fluents_out: Annotated[Path | None, typer.Option(
@@ -123,7 +125,7 @@ def build_command(
     if scheduler is not None and workers is not None:
         raise ConfigError("--workers and --scheduler: give one (--scheduler local:N starts N Dask worker processes)")
     endpoint = _publisher(publish_from, store)
-    options = reader_options(rate, bodies)
+    options = reader_options(rate, bodies, units)
     with open_store(store) as target, _cluster(scheduler) as cluster:
         if cluster is not None:
             console.print(cluster.describe(), soft_wrap=True, highlight=False)

@@ -3,12 +3,18 @@
 Every recording below the folder is built into its knowledge graph (in worker processes), its
 interactions are mapped to the dataset's actions by ``kg/mappings/<format>.toml`` (or
 ``--mapping FILE``) and scored per hand, frame by frame and segment by segment
-(:mod:`activitykg.kg.evaluate`). Prints a table per action class and writes the whole evaluation as JSON
+(:mod:`activitykg.kg.evaluate`); ``--config FILE`` sets grounding thresholds over the knowledge
+graph's defaults (to score a tuning). Prints a table per action class and writes the whole evaluation as JSON
 with ``--out FILE``.
 
 A folder of ROS bags (``--format rosbag``) is scored against ``--ground-truth DIR``, a folder of
 KIT-layout ``take_N.json`` files: bag *i* in file-name order is ``take_i`` (the mapping is then
 ``kit``'s unless ``--mapping`` says otherwise); ``--bodies`` describes the bags' bodies.
+
+A recording that cannot be scored (its ground truth names objects the recording lacks, its
+boundaries go backwards, a frame is unreadable) is reported on stderr in one line and left out;
+the others are still scored. Exit status: 0 when every recording was scored, 1 when some were
+skipped (the scores are over the rest), 2 when nothing could be scored or the input is wrong.
 """
 
 from __future__ import annotations
@@ -23,7 +29,16 @@ from rich.table import Table
 
 from activitykg.errors import ConfigError, RecordingError
 from activitykg.grounding.readers import discover
-from activitykg.kg.cli.common import BodiesOption, RateOption, console, errors, reader_options, show_table
+from activitykg.kg.cli.common import (
+    BodiesOption,
+    ConfigOption,
+    RateOption,
+    UnitsOption,
+    console,
+    errors,
+    reader_options,
+    show_table,
+)
 from activitykg.outputs import checked_output, written
 
 if TYPE_CHECKING:
@@ -55,17 +70,29 @@ def evaluate_command(
     ground_truth: Annotated[Path | None, typer.Option(
         "--ground-truth", help="Folder of KIT-layout take_N.json files for a folder of ROS bags: bag i in "
         "file-name order is take_i.")] = None,
+    units: UnitsOption = None,
+    config_file: ConfigOption = None,
 ) -> None:
     """Score the interactions found in every recording against its ground truth, per hand."""
-    from activitykg.kg.evaluate import bag_ground_truth, evaluate_files, load_mapping, score  # the pipeline: heavy
+    from activitykg.grounding import config as grounding_config
+    from activitykg.kg.evaluate import (  # the pipeline: heavy
+        Skipped,
+        Take,
+        bag_ground_truth,
+        evaluate_files,
+        load_mapping,
+        score,
+    )
+    from activitykg.kg.pipeline import KG_GROUNDING
 
+    grounding = grounding_config.load(config_file, KG_GROUNDING) if config_file is not None else None
     if out is not None:
         checked_output(out, "--out")
     chosen = load_mapping(mapping if mapping is not None else ("kit" if format == "rosbag" else format))
     paths = discover(dataset, format)
     if not paths:
         raise RecordingError(dataset, f"holds no {format} recordings")
-    options = reader_options(rate, bodies)
+    options = reader_options(rate, bodies, units)
     per_path: dict[Path, dict[str, object]] = {}
     if ground_truth is not None:
         if format != "rosbag":
@@ -75,14 +102,23 @@ def evaluate_command(
     elif format == "rosbag":
         raise ConfigError("--ground-truth: missing (ROS bags hold no ground truth: give the folder of take_N.json "
                           "files made from them, bag i in file-name order being take_i)")
+
+    def advance(outcome: Take | Skipped) -> None:
+        if isinstance(outcome, Skipped):
+            errors.print(f"activitykg: skipped: {outcome.reason}", soft_wrap=True, markup=False, highlight=False)
+        bar.update(task, advance=1, description=outcome.recording if isinstance(outcome, Take) else "")
+
     with Progress(TextColumn("evaluating"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.description}"),
                   TimeElapsedColumn(), console=errors, transient=True) as bar:
         task = bar.add_task("", total=len(paths))
-        takes = evaluate_files(paths, format, options, chosen, workers=workers, per_path=per_path,
-                               progress=lambda take: bar.update(task, advance=1, description=take.recording))
-    evaluation = score(takes, chosen)
-    console.print(f"[bold]{len(takes)} recordings[/bold], {evaluation.frames} hand-frames, mapping {chosen.source}",
-                  soft_wrap=True)
+        takes, skipped = evaluate_files(paths, format, options, chosen, workers=workers, per_path=per_path,
+                                        progress=advance, grounding=grounding)
+    if not takes:
+        raise RecordingError(dataset, f"none of its {len(paths)} recording(s) could be scored (see above)")
+    evaluation = score(takes, chosen, skipped)
+    left_out = f", {len(skipped)} skipped" if skipped else ""
+    console.print(f"[bold]{len(takes)} recordings[/bold]{left_out}, {evaluation.frames} hand-frames, "
+                  f"mapping {chosen.source}", soft_wrap=True)
     show_table(table(evaluation))
     console.print(f"frame-level macro-F1 {evaluation.macro_f1:.3f} (over the classes of the ground truth), "
                   f"accuracy {evaluation.accuracy:.3f}; segment F1@50 {evaluation.segment_f1:.3f}")
@@ -90,6 +126,8 @@ def evaluate_command(
         with written(out) as (partial,):
             partial.write_text(evaluation.to_json(), encoding="utf-8")
         console.print(f"→ {out}", soft_wrap=True)
+    if skipped:
+        raise typer.Exit(code=1)
 
 
 def register(app: typer.Typer) -> None:
