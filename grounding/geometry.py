@@ -17,7 +17,6 @@ KIT and CAD-120 have y pointing down, NTU has y up, the generated scenes have z 
 from __future__ import annotations
 
 import numpy as np
-import shapely
 
 from activitykg.grounding.recording import Space
 
@@ -238,6 +237,7 @@ def oriented_box_bounds(centres: np.ndarray, quaternions: np.ndarray, size: np.n
 
 def box_polygons(boxes: np.ndarray) -> np.ndarray:
     """``(..., 2, 2)`` 2D boxes -> ``(...)`` shapely rectangles (None where a box is NaN)."""
+    import shapely  # only where polygons are: a build of boxes never loads it
     lo, hi = boxes[..., 0, :], boxes[..., 1, :]
     polygons = np.asarray(shapely.box(lo[..., 0], lo[..., 1], hi[..., 0], hi[..., 1]), dtype=object)
     polygons[np.isnan(boxes).any(axis=(-1, -2))] = None
@@ -249,6 +249,7 @@ def hull_polygons(points: np.ndarray) -> np.ndarray:
 
     Two points give a line segment (a limb's core), more a polygon.
     """
+    import shapely  # only where polygons are: a build of boxes never loads it
     n, j = points.shape[:2]
     seen = ~np.isnan(points).any(axis=(1, 2))
     hulls = np.full(n, None, dtype=object)

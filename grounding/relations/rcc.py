@@ -19,7 +19,6 @@ of those closed regions.
 from __future__ import annotations
 
 import numpy as np
-import shapely
 
 from activitykg.families import UNKNOWN, family
 from activitykg.grounding.fluents import debounce
@@ -96,6 +95,7 @@ def rcc8_polygons(a: np.ndarray, b: np.ndarray, tolerance: float = 0.0) -> np.nd
 
     Rectangles give exactly the codes :func:`rcc8_boxes` gives for the same boxes.
     """
+    import shapely  # only where polygons are: a build of boxes never loads it
     a, b = np.broadcast_arrays(np.asarray(a, dtype=object), np.asarray(b, dtype=object))
     unknown = shapely.is_missing(a) | shapely.is_missing(b)
     a, b = a.copy(), b.copy()  # broadcast views are read-only

@@ -13,7 +13,6 @@ booleans: above(a, b) ⇔ below(b, a), over(a, b) ⇔ under(b, a).
 from __future__ import annotations
 
 import numpy as np
-import shapely
 
 from activitykg.families import UNKNOWN
 from activitykg.grounding.geometry import box_separation, heights, horizontal_axes
@@ -47,6 +46,7 @@ def grown_footprints_overlap(core_a: np.ndarray, radius_a: np.ndarray, core_b: n
     no grown polygon is built. At least one radius must exceed the tolerance (two rectangles go
     through :func:`footprints_overlap`).
     """
+    import shapely  # only where polygons are: a build of boxes never loads it
     return shapely.distance(core_a, core_b) < radius_a + radius_b - tolerance
 
 

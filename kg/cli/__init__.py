@@ -6,7 +6,9 @@ every :class:`~activitykg.errors.ActivityKGError` into one line on stderr and ex
 
 from __future__ import annotations
 
+import gc
 import sys
+from typing import Any
 
 import typer
 
@@ -25,7 +27,10 @@ from activitykg.kg.cli import (
     query,
     serve,
 )
+from activitykg.kg.cli.coercion import install as install_coercion
 from activitykg.kg.cli.common import errors
+
+install_coercion()  # plain option values without importing pydantic
 
 app = typer.Typer(
     name="activitykg",
@@ -40,10 +45,16 @@ COMMANDS = (info, demo, ground, build, query, explain, evaluate, constraints, on
 for _module in COMMANDS:
     _module.register(app)
 
-#: The click command behind the Typer app (what ``docs/cli.md`` generates the reference from).
-command = typer.main.get_command(app)
-
 __all__ = ["app", "command", "main"]
+
+
+def __getattr__(name: str) -> Any:
+    """``command``: the click command behind the Typer app (what ``docs/cli.md`` generates the reference from),
+    built when first asked for: :func:`main` builds its own, and building it takes a good part of a start-up."""
+    if name == "command":
+        globals()["command"] = built = typer.main.get_command(app)
+        return built
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -51,9 +62,17 @@ def main(argv: list[str] | None = None) -> None:
 
     Usage errors are click's (exit 2); an :class:`ActivityKGError` from any command becomes
     ``activitykg: error: …`` on stderr and exit 2. Anything else is a bug and keeps its traceback.
+
+    Without ``argv`` this is the process's own command line, which ends when the command does: the objects
+    left are then frozen (:func:`gc.freeze`), so that the interpreter's exit does not search them for
+    reference cycles to free memory the process is about to give back (a tenth of a second after a build;
+    every file and store the command opened is closed by then, and ``atexit`` handlers still run).
     """
     try:
         app(args=argv, prog_name="activitykg")
     except ActivityKGError as err:
         errors.print(f"activitykg: error: {one_line(str(err))}", markup=False, highlight=False, soft_wrap=True)
         sys.exit(2)
+    finally:
+        if argv is None:
+            gc.freeze()

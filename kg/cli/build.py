@@ -134,9 +134,8 @@ def build_command(
 
 def _publisher(publish_from: str, store: str) -> Endpoint | None:
     """The endpoint the workers write into (``--publish-from workers``), or None when the parent loads."""
-    from activitykg.kg.locations import TOKEN_ENV
+    from activitykg.kg.locations import TOKEN_ENV, is_endpoint  # not kg.remote: it imports httpx
     from activitykg.kg.pipeline import Endpoint
-    from activitykg.kg.remote import is_endpoint
 
     if publish_from not in PUBLISHERS:
         raise ConfigError(f"--publish-from: {publish_from!r} is not one of {', '.join(PUBLISHERS)}")
