@@ -25,6 +25,9 @@ from typing import TYPE_CHECKING, Any
 
 from activitykg.errors import ActivityKGError, ConfigError, RecordingError
 
+#: The release (the package's version: ``pyproject.toml`` reads it from here; the ontology's ``owl:versionInfo``).
+__version__ = "0.1.0"
+
 if TYPE_CHECKING:
     import pyoxigraph as ox
 

@@ -54,7 +54,7 @@ def inferred(graph: str, ntriples: bytes, classifier: str = DEFAULT) -> GraphDat
     # The CLI reads CLASSIFIERS on start-up, before it knows whether it will classify: import lazily.
     from activitykg.kg import rl
     from activitykg.kg.tbox import ontology_ntriples
-    from activitykg.ontology.namespaces import RDF, inferred_graph
+    from activitykg.ontology.iris import RDF, inferred_graph
 
     if classifier not in CLASSIFIERS:
         raise ConfigError(f"unknown classifier {classifier!r} (expected one of {', '.join(CLASSIFIERS)})")

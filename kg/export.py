@@ -33,7 +33,7 @@ import json
 from collections.abc import Iterator
 from dataclasses import dataclass
 from datetime import UTC, datetime, timedelta
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pyoxigraph as ox
@@ -42,7 +42,7 @@ from activitykg import ontology
 from activitykg.errors import ActivityKGError
 from activitykg.kg.classification import inferred
 from activitykg.kg.store import Store
-from activitykg.ontology.namespaces import (
+from activitykg.ontology.iris import (
     AKG,
     DUL,
     DUL_ONTOLOGY,
@@ -68,8 +68,17 @@ FORMATS: dict[str, ox.RdfFormat] = {
     "neem": ox.RdfFormat.RDF_XML, "owl": ox.RdfFormat.RDF_XML, "ttl": ox.RdfFormat.TURTLE,
     "jsonld": ox.RdfFormat.JSON_LD,
 }
-#: SOMA classes declared only in SOMA-HOME.owl (a test checks this against ../shared/ontologies/soma).
-SOMA_HOME_CLASSES = frozenset({SOMA.Cup, SOMA.Bowl, SOMA.Bottle, SOMA.Knife, SOMA.Table})
+#: SOMA classes declared only in SOMA-HOME.owl (a test checks this against ../shared/ontologies/soma); the module's
+#: ``SOMA_HOME_CLASSES`` are these as rdflib terms.
+_SOMA_HOME = frozenset({SOMA.Cup, SOMA.Bowl, SOMA.Bottle, SOMA.Knife, SOMA.Table})
+
+
+def __getattr__(name: str) -> Any:
+    if name == "SOMA_HOME_CLASSES":  # rdflib terms: rdflib is imported when they are asked for, not by the CLI
+        from rdflib import URIRef
+
+        return frozenset(URIRef(c) for c in _SOMA_HOME)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 _PREFIXES = {"akg": str(AKG), "dul": str(DUL), "soma": str(SOMA), "prov": str(PROV), "rdfs": str(RDFS),
              "owl": str(OWL), "geo": str(GEO)}
@@ -179,7 +188,7 @@ def _header(graphs: list[str], format: str, triples: list[ox.Triple]) -> list[ox
     if format == "neem":
         imports += [SOMA_ONTOLOGY, DUL_ONTOLOGY]
         used = {t.object.value for t in triples if t.predicate.value == str(RDF.type)}
-        if used & {str(c) for c in SOMA_HOME_CLASSES}:
+        if used & _SOMA_HOME:
             imports.append(SOMA_HOME_ONTOLOGY)
     header = [ox.Triple(doc, ox.NamedNode(str(RDF.type)), ox.NamedNode(str(OWL.Ontology)))]
     header += [ox.Triple(doc, ox.NamedNode(str(OWL.imports)), ox.NamedNode(str(iri))) for iri in imports]
@@ -264,7 +273,7 @@ def _quaternions(forward: np.ndarray, side: np.ndarray) -> np.ndarray:
 
 __all__ = [
     "FORMATS",
-    "SOMA_HOME_CLASSES",
+    "SOMA_HOME_CLASSES",  # noqa: F822 -- made by __getattr__
     "WITHOUT_HISTORIES",
     "Export",
     "ExportError",

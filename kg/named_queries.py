@@ -22,7 +22,7 @@ import pyoxigraph as ox
 import activitykg.queries
 from activitykg.errors import ActivityKGError
 from activitykg.kg.store import Store, StoreError
-from activitykg.ontology.namespaces import PREFIXES, XSD, UnknownTerm, relation_term
+from activitykg.ontology.iris import PREFIXES, XSD, UnknownTerm, relation_term
 
 _HEADER = re.compile(r"^#\s*([a-z]+)\s*:\s*(.*?)\s*$")
 #: The prologue of a SPARQL text: whitespace, comments, ``PREFIX`` and ``BASE`` declarations (IRIs may hold ``#``).

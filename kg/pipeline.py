@@ -12,10 +12,8 @@ the store, a worker may write its recording's graphs itself (:func:`publish`, on
 
 from __future__ import annotations
 
-import multiprocessing
 import time
 from collections.abc import Callable, Iterator
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -33,7 +31,7 @@ from activitykg.kg import classification, rules
 from activitykg.kg.populate import populate
 from activitykg.kg.store import GraphData, GraphStore, Store
 from activitykg.kg.tbox import ontology_ntriples
-from activitykg.ontology.namespaces import DEFAULT_BASE, ONTOLOGY, OWL, RecordingIRIs
+from activitykg.ontology.iris import DEFAULT_BASE, ONTOLOGY, OWL, RecordingIRIs
 
 if TYPE_CHECKING:
     from activitykg.kg.distributed import DaskCluster
@@ -189,6 +187,9 @@ def build_all(paths: list[Path], format: str | None, options: dict[str, object],
             except ActivityKGError as err:
                 yield path, err
         return
+    import multiprocessing  # only for worker processes: one recording is built here
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
     context = multiprocessing.get_context("spawn")  # a fresh interpreter per worker: no forked JVM or locks
     with ProcessPoolExecutor(max_workers=workers, mp_context=context) as pool:
         futures = {pool.submit(build_file, path, format, options, settings, publish_to): path for path in paths}

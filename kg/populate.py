@@ -17,7 +17,7 @@ from activitykg.grounding.fluents import FluentTable
 from activitykg.grounding.histories import Histories
 from activitykg.grounding.recording import Kind, Recording
 from activitykg.kg.ntriples import double, integer, iri, lines, text, typed
-from activitykg.ontology.namespaces import (
+from activitykg.ontology.iris import (
     AKG,
     DUL,
     GEO,

@@ -50,7 +50,7 @@ import pyoxigraph as ox
 
 from activitykg.errors import ActivityKGError
 from activitykg.kg.tbox import TBox, Term
-from activitykg.ontology.namespaces import OWL, RDF, RDFS, XSD
+from activitykg.ontology.iris import OWL, RDF, RDFS, XSD
 
 #: Classes every individual has, which say nothing about it.
 UNINFORMATIVE = frozenset({str(OWL.Thing), str(OWL.NamedIndividual)})

@@ -26,7 +26,7 @@ from activitykg.errors import ActivityKGError
 from activitykg.kg.named_queries import NamedQuery
 from activitykg.kg.named_queries import rules as rule_library
 from activitykg.kg.store import GraphStore, StoreError
-from activitykg.ontology.namespaces import DUL, RDF, TASKS
+from activitykg.ontology.iris import DUL, RDF, TASKS
 
 #: Rounds after which a rule set that still adds triples is a bug in a rule (a chain of rules
 #: building on each other needs one round per link, plus one that adds nothing).

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import pyoxigraph as ox
 
 from activitykg import ontology
-from activitykg.ontology.namespaces import ONTOLOGY, OWL, RDF, module_iri
+from activitykg.ontology.iris import ONTOLOGY, OWL, RDF, module_iri
 
 Term = ox.NamedNode | ox.BlankNode | ox.Literal
 

@@ -9,13 +9,15 @@ describes the modules and the patterns recording data follows.
 
 from __future__ import annotations
 
-from importlib.metadata import version
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
-from rdflib import Graph, URIRef
-from rdflib.namespace import OWL
+from activitykg import __version__
 
-from activitykg.ontology.namespaces import ONTOLOGY, module_iri
+if TYPE_CHECKING:  # rdflib is imported by what returns its objects: a build never loads it
+    from rdflib import Graph, URIRef
+
+    from activitykg.ontology.namespaces import ONTOLOGY
 
 __all__ = ["CREATED", "CREATOR", "LICENSE", "MODULES", "ONTOLOGY", "SOURCES", "VERSION", "load", "merged",
            "ontology_iri", "source_file"]
@@ -26,7 +28,7 @@ SOURCES = Path(__file__).resolve().parent
 MODULES: tuple[str, ...] = ("external", "core", "body", "fluents", "spatial", "motion", "temporal", "interactions",
                             "activitykg")
 #: The release the sources describe (``owl:versionInfo``): the package's version.
-VERSION = version("activitykg")
+VERSION = __version__
 CREATOR = "activitykg developers"
 LICENSE = "https://spdx.org/licenses/MIT"
 CREATED = "2026-12-14"
@@ -39,13 +41,25 @@ def source_file(module: str) -> Path:
     return SOURCES / f"{module}.ttl"
 
 
+def __getattr__(name: str) -> Any:
+    if name == "ONTOLOGY":  # the ontology's IRI as an rdflib term (a string: activitykg.ontology.iris.ONTOLOGY)
+        from activitykg.ontology.namespaces import ONTOLOGY
+
+        return ONTOLOGY
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
 def ontology_iri(module: str) -> URIRef:
     """The ``owl:Ontology`` IRI of a module (the whole ontology for ``activitykg``)."""
+    from activitykg.ontology.namespaces import ONTOLOGY, module_iri
+
     return ONTOLOGY if module == "activitykg" else module_iri(module)
 
 
 def load(modules: tuple[str, ...] = MODULES) -> Graph:
     """The given modules (all by default) parsed into one rdflib graph, headers and imports included."""
+    from rdflib import Graph
+
     graph = Graph()
     for module in modules:
         graph.parse(source_file(module), format="turtle")
@@ -59,6 +73,10 @@ def merged() -> Graph:
     content is all here), so that Protégé, owlready2 or KnowRob load one file without looking up
     module IRIs; ``dcterms:hasPart`` still names the modules.
     """
+    from rdflib.namespace import OWL
+
+    from activitykg.ontology.namespaces import ONTOLOGY, module_iri
+
     graph = load()
     for module in MODULES:
         if module != "activitykg":

@@ -10,13 +10,14 @@ from __future__ import annotations
 
 import logging
 from pathlib import Path
-
-from rdflib import Graph, URIRef
-from rdflib.namespace import RDF
+from typing import TYPE_CHECKING
 
 from activitykg import ontology
 from activitykg.errors import ActivityKGError
-from activitykg.ontology.namespaces import AKG, DCTERMS, DUL, GEO, PROV, SKOS, SOMA, SOSA, TIME, VANN
+from activitykg.ontology.iris import AKG, DCTERMS, DUL, GEO, PROV, SKOS, SOMA, SOSA, TIME, VANN
+
+if TYPE_CHECKING:  # rdflib is imported when a graph is made, not with the CLI's commands
+    from rdflib import Graph
 
 #: ``--format`` names and the rdflib serialiser each uses.
 RDF_FORMATS: dict[str, str] = {"ttl": "turtle", "owl": "xml", "jsonld": "json-ld", "nt": "nt"}
@@ -52,9 +53,14 @@ def documented_graph() -> Graph:
     Those declarations (``soma:Cup a owl:Class``) only make the ontology OWL 2 DL on its own; their
     documentation is their vocabularies'. References to them stay and link out.
     """
+    from rdflib import URIRef
+
+    from activitykg.ontology.namespaces import AKG as AKG_TERMS
+    from activitykg.ontology.namespaces import RDF
+
     graph = published_graph()
     for subject in set(graph.subjects(RDF.type, None)):
-        if isinstance(subject, URIRef) and subject != ontology.ONTOLOGY and subject not in AKG:
+        if isinstance(subject, URIRef) and subject != ontology.ONTOLOGY and subject not in AKG_TERMS:
             graph.remove((subject, None, None))
     return graph
 

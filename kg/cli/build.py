@@ -45,7 +45,7 @@ from activitykg.kg.cli.common import (
 )
 from activitykg.kg.locations import DEFAULT_STORE, open_store
 from activitykg.kg.store import Store
-from activitykg.ontology.namespaces import DEFAULT_BASE, checked_base
+from activitykg.ontology.iris import DEFAULT_BASE, checked_base
 from activitykg.outputs import written
 
 if TYPE_CHECKING:

@@ -32,7 +32,7 @@ from activitykg.kg.cli.common import StoreOption, errors
 from activitykg.kg.locations import DEFAULT_STORE, open_store
 from activitykg.kg.named_queries import graphs_named
 from activitykg.kg.store import GraphData, Store, StoreError
-from activitykg.ontology.namespaces import PREFIXES, asserted_graph
+from activitykg.ontology.iris import PREFIXES, asserted_graph
 
 if TYPE_CHECKING:
     from activitykg.kg.constraints import GraphFacts

@@ -21,7 +21,7 @@ from activitykg.kg.cli.common import ClassifierOption, console, show_table
 from activitykg.kg.locations import open_store
 from activitykg.kg.named_queries import library, readable
 from activitykg.kg.store import GraphStore, Store
-from activitykg.ontology.namespaces import AKG, ONTOLOGY, RDF, RDFS, TASKS, inferred_graph
+from activitykg.ontology.iris import AKG, ONTOLOGY, RDF, RDFS, TASKS, inferred_graph
 
 if TYPE_CHECKING:
     from activitykg.grounding.recording import Recording

@@ -23,7 +23,7 @@ from rich.table import Table
 from activitykg.kg.cli.common import StoreOption, console, show_table
 from activitykg.kg.locations import DEFAULT_STORE, open_store
 from activitykg.kg.named_queries import REQUIRED, QueryError, graphs_named, library, parameters, readable, resolve, run
-from activitykg.ontology.namespaces import PREFIXES
+from activitykg.ontology.iris import PREFIXES
 
 #: ``--format`` for solutions (SELECT, ASK): a table, or a SPARQL 1.1 result format.
 RESULT_FORMATS: dict[str, ox.QueryResultsFormat] = {

@@ -21,7 +21,7 @@ import typer
 from activitykg.errors import ConfigError
 from activitykg.kg.cli.common import console, errors
 from activitykg.kg.locations import DEFAULT_STORE, TOKEN_ENV
-from activitykg.ontology.namespaces import DEFAULT_BASE, checked_base
+from activitykg.ontology.iris import DEFAULT_BASE, checked_base
 
 #: The shortest bearer token accepted (``secrets.token_urlsafe()`` makes 43 characters).
 MIN_TOKEN_LENGTH = 16

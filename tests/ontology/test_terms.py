@@ -15,7 +15,7 @@ from activitykg import families, ontology, skeletons
 from activitykg.errors import ActivityKGError, ConfigError
 from activitykg.grounding import scenes
 from activitykg.grounding.readers import kit
-from activitykg.ontology import generate
+from activitykg.ontology import generate, iris
 from activitykg.ontology import namespaces as ns
 from activitykg.ontology.namespaces import (
     AKG,
@@ -111,6 +111,44 @@ def test_the_namespace_module_and_the_turtle_name_the_same_terms(onto):
     assert in_module == _akg_terms(onto)
     with pytest.raises(AttributeError):
         _ = AKG.NoSuchTerm
+
+
+def test_the_plain_vocabularies_are_the_namespace_modules_terms():
+    """:mod:`activitykg.ontology.iris` (strings, no rdflib) and the namespace module (rdflib terms) agree:
+    the project's vocabularies term by term, the external ones as rdflib's own namespaces have them."""
+    for name in ("AKG", "SOMA", "DUL", "SD", "FORMAT"):
+        plain, defined = getattr(iris, name), getattr(ns, name)
+        names = set(defined.__annotations__) | set(defined._extras)
+        assert set(plain.terms()) == names and str(plain) == str(defined), name
+        assert all(plain[term] == str(defined[term]) and type(plain[term]) is str for term in names), name
+    for name in ("RDF", "RDFS", "OWL", "XSD", "TIME", "GEO", "PROV", "SOSA", "SSN", "SKOS", "DCTERMS", "VANN"):
+        plain, rdflib_namespace = getattr(iris, name), getattr(ns, name)
+        assert str(plain) == str(rdflib_namespace), name
+        for term in plain.terms():
+            assert plain[term] == getattr(plain, term) == str(getattr(rdflib_namespace, term)), (name, term)
+    assert {prefix: str(getattr(ns, prefix.upper())) for prefix in iris.PREFIXES} == iris.PREFIXES
+    with pytest.raises(AttributeError, match="not in namespace"):
+        _ = iris.RDF.NoSuchTerm
+    with pytest.raises(AttributeError, match="not in namespace"):
+        _ = iris.AKG["NoSuchTerm"]
+    assert "Cup" in iris.AKG and iris.AKG.Cup in iris.AKG and "NoSuchTerm" not in iris.AKG
+
+
+def test_the_plain_iris_and_functions_are_the_namespace_modules_as_strings():
+    for relation in families.all_relations():
+        term = relation_term(relation.name)
+        assert iris.relation_term(relation.name) == str(term) and type(iris.relation_term(relation.name)) is str
+        assert iris.relation_name(str(term)) == relation_name(term) == relation.name
+    assert {label: str(term) for label, term in TASKS.items()} == iris.TASKS
+    assert {label: str(term) for label, term in OBJECT_CLASSES.items()} == iris.OBJECT_CLASSES
+    assert {kind: str(term) for kind, term in KIND_CLASSES.items()} == iris.KIND_CLASSES
+    assert str(ontology.ONTOLOGY) == iris.ONTOLOGY and iris.module_iri("core") == str(module_iri("core"))
+    plain, terms = iris.RecordingIRIs("take 0"), RecordingIRIs("take 0")
+    for made, expected in ((plain.entity("right hand_1"), terms.entity("right hand_1")),
+                           (plain.keyframe("cup", 3), terms.keyframe("cup", 3)), (plain.inferred, terms.inferred),
+                           (iris.RecordingIRIs.role(plain.action("pass-1"), "passed-over"),
+                            RecordingIRIs.role(terms.action("pass-1"), "passed-over"))):
+        assert made == str(expected) and type(made) is str and isinstance(expected, URIRef)
 
 
 def _borrowed(graph: Graph) -> dict[URIRef, set[URIRef]]:
