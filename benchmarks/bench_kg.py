@@ -15,14 +15,22 @@ loading against raw ``bulk_load``, and the CLI's wall time against the sum of it
    2 RL reasoner it replaced (``reasonable``, the TBox it read then: :func:`tests.support.reasonable_closure`,
    the closure's classes kept), best of 3 / 1 runs in the same process.
 4. **The CLI**: ``activitykg build TAKE --store S`` in a fresh process, its wall time against the sum
-   of the same stages (read, ground, populate, rules, classify, load into a new store) timed in a
-   fresh process without the CLI (``python -m benchmarks.bench_kg stages TAKE STORE``), so that both
-   pay the same first-call costs; three alternating runs, the smallest of each (target ≤ 1.3).
+   of the same stages (read, ground, populate, rules, classify, load into a new store: open, load, close)
+   timed one by one in a fresh process without the CLI (``python -m benchmarks.kg_stages TAKE STORE``,
+   which imports only what the command imports before its first stage, so that both pay the same
+   first-call costs inside the stages). The package is byte-compiled first (as an installed wheel is:
+   with ``PYTHONDONTWRITEBYTECODE`` an editable install would compile its modules on every start), one
+   untimed run of each warms the file cache, then five alternating pairs; the target is the smallest wall
+   over the smallest sum (≤ 1.3), the median of the pairs' own ratios beside it. The start-up alone is
+   ``python -c "import activitykg.kg.cli"`` and ``activitykg --help``, smallest of five.
 """
 
 from __future__ import annotations
 
+import compileall
+import importlib
 import json
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -43,7 +51,7 @@ from tests.support import reasonable_closure
 
 STAGES = ("ground", "populate", "rules", "classify")
 LOAD_RUNS = 5
-CLI_RUNS = 3
+CLI_RUNS = 5
 
 
 def run(report: Report) -> None:
@@ -138,42 +146,58 @@ def _reasonable_types(abox: bytes) -> int:
 
 
 def _cli(report: Report, take: Path) -> None:
+    _byte_compiled()
     walls, sums = [], []
+    with tempfile.TemporaryDirectory() as tmp:  # one of each untimed: the take and the modules in the file cache
+        _cli_build(take, Path(tmp) / "warm-cli")
+        _stages(take, Path(tmp) / "warm-stages")
     for attempt in range(CLI_RUNS):
         with tempfile.TemporaryDirectory() as tmp:
             for what in (("cli", "stages") if attempt % 2 == 0 else ("stages", "cli")):
                 if what == "cli":
-                    started = time.perf_counter()
-                    subprocess.run([sys.executable, "-m", "activitykg", "build", str(take), "--store",
-                                    str(Path(tmp) / "cli")], check=True, capture_output=True)
-                    walls.append(time.perf_counter() - started)
+                    walls.append(_cli_build(take, Path(tmp) / "cli"))
                 else:
-                    out = subprocess.run([sys.executable, "-m", "benchmarks.bench_kg", "stages", str(take),
-                                          str(Path(tmp) / "stages")], check=True, capture_output=True, text=True)
-                    sums.append(sum(json.loads(out.stdout).values()))
-    started = time.perf_counter()
-    subprocess.run([sys.executable, "-c", "import activitykg.kg.cli"], check=True)
-    start_up = time.perf_counter() - started
+                    sums.append(sum(_stages(take, Path(tmp) / "stages").values()))
+    pairs = [wall / stages for wall, stages in zip(walls, sums, strict=True)]
+    imports = min(_seconds([sys.executable, "-c", "import activitykg.kg.cli"]) for _ in range(CLI_RUNS))
+    helps = min(_seconds([sys.executable, "-m", "activitykg", "--help"]) for _ in range(CLI_RUNS))
     report.add("kg", f"CLI build {take.name}: wall (fresh process, new store), best of {CLI_RUNS}", min(walls), "s")
     report.add("kg", f"CLI build {take.name}: sum of its stages (read … load), best of {CLI_RUNS}", min(sums), "s")
-    report.add("kg", "CLI: start-up (interpreter and `import activitykg.kg.cli`)", start_up, "s")
-    report.add("kg", "CLI wall / sum of stages", min(walls) / min(sums), "×", at_most=1.3)
+    report.add("kg", "CLI: start-up (interpreter and `import activitykg.kg.cli`), best of 5", imports, "s")
+    report.add("kg", "CLI: `activitykg --help`, best of 5", helps, "s")
+    report.add("kg", f"CLI wall / sum of stages, median of the {CLI_RUNS} alternating pairs", statistics.median(pairs),
+               "×")
+    report.add("kg", f"CLI wall / sum of stages, best over best of {CLI_RUNS} alternating pairs",
+               min(walls) / min(sums), "×", at_most=1.3)
 
 
-def stages(take: Path, folder: Path) -> dict[str, float]:
-    """The stages of ``activitykg build TAKE --store FOLDER``, timed one by one in this process."""
+def _byte_compiled() -> None:
+    """Byte-compile the package, as installing a wheel does (an editable install under
+    ``PYTHONDONTWRITEBYTECODE`` would otherwise compile every module it imports, on every start)."""
+    for name in ("activitykg", "activitykg.grounding", "activitykg.kg", "activitykg.ontology"):
+        for folder in importlib.import_module(name).__path__:
+            compileall.compile_dir(folder, quiet=1)
+
+
+def _cli_build(take: Path, store: Path) -> float:
+    return _seconds([sys.executable, "-m", "activitykg", "build", str(take), "--store", str(store)])
+
+
+def _stages(take: Path, store: Path) -> dict[str, float]:
+    out = subprocess.run([sys.executable, "-m", "benchmarks.kg_stages", str(take), str(store)], check=True,
+                         capture_output=True, text=True)
+    return json.loads(out.stdout)
+
+
+def _seconds(command: list[str]) -> float:
+    """Wall seconds of a command in a fresh process (its output captured)."""
     started = time.perf_counter()
-    recording = read(take)
-    seconds = {"read": time.perf_counter() - started}
-    built = build(recording, Settings())
-    seconds |= {step: built.seconds[step] for step in STAGES}
-    store = GraphStore(folder)
-    started = time.perf_counter()
-    load_into(store, built)
-    seconds["load"] = time.perf_counter() - started
-    store.close()
-    return seconds
+    subprocess.run(command, check=True, capture_output=True)
+    return time.perf_counter() - started
 
 
-if __name__ == "__main__" and sys.argv[1:2] == ["stages"]:
-    print(json.dumps(stages(Path(sys.argv[2]), Path(sys.argv[3]))))
+if __name__ == "__main__" and sys.argv[1:2] == ["cli"]:  # ``python -m benchmarks.bench_kg cli``: part 4 alone
+    alone = Report()
+    _cli(alone, kit.find_takes(shared.dataset(shared.KIT_TAKES))[0])
+    for row in alone.rows:
+        print(f"{row.measure}: {row.value:.3f} {row.unit} {row.target} {'' if row.ok is None else row.ok}")

@@ -15,7 +15,6 @@ start_time, end_time`` (end inclusive; ``object`` is ``""`` for one-place relati
 
 from __future__ import annotations
 
-import csv
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -192,6 +191,8 @@ class FluentTable:
 
     def write_csv(self, path: str | Path) -> None:
         """Write a CSV file with a header row of :data:`COLUMNS`; times with microsecond precision."""
+        import csv  # only for files: a build keeps its table in memory
+
         with open(path, "w", newline="", encoding="utf-8") as out:
             writer = csv.writer(out)
             writer.writerow(COLUMNS)
@@ -234,6 +235,8 @@ class FluentTable:
             data = pq.read_table(path).to_pydict()
             rows = list(zip(*(data[c] for c in COLUMNS), strict=True))
         elif path.suffix == ".csv":
+            import csv
+
             with open(path, newline="", encoding="utf-8") as file:
                 reader = csv.reader(file)
                 header = next(reader, None)

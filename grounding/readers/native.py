@@ -32,7 +32,6 @@ from __future__ import annotations
 
 import json
 import math
-import zipfile
 from pathlib import Path
 from typing import Any
 
@@ -118,6 +117,8 @@ def read(path: Path) -> Recording:
     path = Path(path)
     archive = None
     if path.suffix == ".npz":
+        import zipfile  # what np.load reads an .npz with (only then: reading a KIT take needs no zipfile)
+
         try:
             archive = np.load(path, allow_pickle=False)
             header = json.loads(str(archive["header"]))

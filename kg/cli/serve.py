@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import ipaddress
 import os
-import secrets
 from pathlib import Path
 from typing import Annotated
 from urllib.parse import urlsplit
@@ -96,6 +95,8 @@ def serve_command(
     from activitykg.kg.server.app import ServerSettings, check_store, listen, serve  # starlette, uvicorn: heavy
     token = os.environ.get(TOKEN_ENV) or None
     if allow_update and (token is None or len(token) < MIN_TOKEN_LENGTH):
+        import secrets  # only to suggest a token
+
         suggestion = secrets.token_urlsafe()
         raise ConfigError(f"--allow-update needs a bearer token of at least {MIN_TOKEN_LENGTH} characters in "
                           f"${TOKEN_ENV} (e.g. export {TOKEN_ENV}={suggestion})")
