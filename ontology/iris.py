@@ -101,6 +101,7 @@ class RDFS(Vocabulary):
 
 class OWL(Vocabulary):
     _NS = "http://www.w3.org/2002/07/owl#"
+    Ontology: str
     Class: str
     Thing: str
     NamedIndividual: str

@@ -3,6 +3,7 @@ the IRIs it borrows from SOMA, DUL, OWL-Time and GeoSPARQL, module metadata, and
 
 from __future__ import annotations
 
+import ast
 import re
 from pathlib import Path
 
@@ -132,6 +133,25 @@ def test_the_plain_vocabularies_are_the_namespace_modules_terms():
     with pytest.raises(AttributeError, match="not in namespace"):
         _ = iris.AKG["NoSuchTerm"]
     assert "Cup" in iris.AKG and iris.AKG.Cup in iris.AKG and "NoSuchTerm" not in iris.AKG
+
+
+def test_the_code_uses_only_terms_the_plain_vocabularies_declare():
+    """``RDF.type`` in a module importing :mod:`activitykg.ontology.iris` is a declared term (an undeclared one
+    raises only when the line runs): every ``VOCABULARY.name`` and ``VOCABULARY["name"]`` of the sources."""
+    undeclared = []
+    for path in sorted(p for folder in ("activitykg", "grounding", "kg", "ontology", "benchmarks")
+                       for p in (ROOT / folder).rglob("*.py")):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        vocabularies = {alias.asname or alias.name: getattr(iris, alias.name) for node in ast.walk(tree)
+                        if isinstance(node, ast.ImportFrom) and node.module == "activitykg.ontology.iris"
+                        for alias in node.names if isinstance(getattr(iris, alias.name), iris._Closed)}
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Attribute | ast.Subscript) and isinstance(node.value, ast.Name) \
+                    and node.value.id in vocabularies:
+                name = node.attr if isinstance(node, ast.Attribute) else getattr(node.slice, "value", None)
+                if isinstance(name, str) and name not in vocabularies[node.value.id].terms():
+                    undeclared.append(f"{path.relative_to(ROOT)}:{node.lineno}: {node.value.id}.{name}")
+    assert not undeclared
 
 
 def test_the_plain_iris_and_functions_are_the_namespace_modules_as_strings():
