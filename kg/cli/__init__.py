@@ -66,6 +66,7 @@ def _app_for(args: list[str]) -> typer.Typer:
 def _group() -> None:
     """The group of the single command an app of :func:`_app_for` holds: no options of its own, as the whole app."""
 
+
 __all__ = ["app", "command", "main"]
 
 
