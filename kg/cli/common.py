@@ -76,8 +76,8 @@ def show_table(table: Table) -> None:
     if console.is_terminal:
         console.print(table, markup=False, highlight=False)
         return
-    natural = console.measure(table, options=console.options.update_width(1_000_000)).maximum
-    Console(file=sys.stdout, width=max(natural, 1)).print(table, markup=False, highlight=False)
+    # A console wider than any table: rich lays the table out at its natural width (one pass, not a measure first).
+    Console(file=sys.stdout, width=1_000_000).print(table, markup=False, highlight=False)
 
 
 def load_recording(path: Path, format: str | None, rate: float | None, bodies: str | None = None) -> Recording:
