@@ -20,9 +20,9 @@ loading against raw ``bulk_load``, and the CLI's wall time against the sum of it
    which imports only what the command imports before its first stage, so that both pay the same
    first-call costs inside the stages). The package is byte-compiled first (as an installed wheel is:
    with ``PYTHONDONTWRITEBYTECODE`` an editable install would compile its modules on every start), one
-   untimed run of each warms the file cache, then five alternating pairs; the target is the smallest wall
+   untimed run of each warms the file cache, then seven alternating pairs; the target is the smallest wall
    over the smallest sum (≤ 1.3), the median of the pairs' own ratios beside it. The start-up alone is
-   ``python -c "import activitykg.kg.cli"`` and ``activitykg --help``, smallest of five.
+   ``python -c "import activitykg.kg.cli"`` and ``activitykg --help``, smallest of seven.
 """
 
 from __future__ import annotations
@@ -51,7 +51,7 @@ from tests.support import reasonable_closure
 
 STAGES = ("ground", "populate", "rules", "classify")
 LOAD_RUNS = 5
-CLI_RUNS = 5
+CLI_RUNS = 7
 
 
 def run(report: Report) -> None:
@@ -163,8 +163,8 @@ def _cli(report: Report, take: Path) -> None:
     helps = min(_seconds([sys.executable, "-m", "activitykg", "--help"]) for _ in range(CLI_RUNS))
     report.add("kg", f"CLI build {take.name}: wall (fresh process, new store), best of {CLI_RUNS}", min(walls), "s")
     report.add("kg", f"CLI build {take.name}: sum of its stages (read … load), best of {CLI_RUNS}", min(sums), "s")
-    report.add("kg", "CLI: start-up (interpreter and `import activitykg.kg.cli`), best of 5", imports, "s")
-    report.add("kg", "CLI: `activitykg --help`, best of 5", helps, "s")
+    report.add("kg", f"CLI: start-up (interpreter and `import activitykg.kg.cli`), best of {CLI_RUNS}", imports, "s")
+    report.add("kg", f"CLI: `activitykg --help`, best of {CLI_RUNS}", helps, "s")
     report.add("kg", f"CLI wall / sum of stages, median of the {CLI_RUNS} alternating pairs", statistics.median(pairs),
                "×")
     report.add("kg", f"CLI wall / sum of stages, best over best of {CLI_RUNS} alternating pairs",
