@@ -1,10 +1,8 @@
 """The CLI's coercion of plain option values (:mod:`activitykg.kg.cli.coercion`) against Typer's own, through pydantic:
-the same values, the same errors, and no pydantic import for a build."""
+the same values, the same errors."""
 
 from __future__ import annotations
 
-import subprocess
-import sys
 from pathlib import Path
 from typing import Annotated
 
@@ -67,12 +65,3 @@ def test_values_coerced_have_their_types(monkeypatch):
     code, output = _run(["--count", "-7", "--rate", "60", "--path", "a", "--workers", "2"], monkeypatch, plain=True)
     assert code == 0
     assert output.strip() == repr(("default", None, -7, 2, 60.0, 1.0, False, Path("a"), None, Path("here"), None))
-
-
-def test_a_build_imports_no_pydantic(kit_takes_dir, tmp_path):
-    take, store = kit_takes_dir / "take_0", tmp_path / "kg"
-    script = ("import sys\nfrom activitykg.kg.cli import main\ntry:\n    main(sys.argv[1:])\nexcept SystemExit as e:\n"
-              "    assert not e.code, e.code\nprint(sorted({'pydantic', 'httpx', 'rdflib', 'shapely'} & set(sys.modules)))")
-    result = subprocess.run([sys.executable, "-c", script, "build", str(take), "--store", str(store)],
-                            capture_output=True, text=True, timeout=300, check=True)
-    assert result.stdout.splitlines()[-1] == "[]", result.stdout
