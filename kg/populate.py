@@ -12,7 +12,6 @@ from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
-from rdflib import URIRef
 
 from activitykg.grounding.calibration import Calibration
 from activitykg.grounding.fluents import FluentTable
@@ -20,7 +19,7 @@ from activitykg.grounding.histories import Histories
 from activitykg.grounding.recording import Kind, Recording
 from activitykg.kg.ntriples import boolean, double, integer, iri, lines, text, typed
 from activitykg.ontology import container_classes
-from activitykg.ontology.namespaces import (
+from activitykg.ontology.iris import (
     AKG,
     DUL,
     GEO,
@@ -79,7 +78,7 @@ def entity_class(entity: KGEntity) -> str:
     return KIND_CLASSES[str(entity.kind)]
 
 
-def interval_triples(owner: URIRef, start_frame: int, end_frame: int, start_time: float, end_time: float, *,
+def interval_triples(owner: str, start_frame: int, end_frame: int, start_time: float, end_time: float, *,
                      action: bool = False) -> Iterator[Triple]:
     """The time of a fluent (``holdsIn``/``holdsAt``) or an action (``occursIn``/``occursAt``): a
     ``TimeInterval``, or a ``TimePoint`` when it spans one frame, at ``<owner>/interval``."""

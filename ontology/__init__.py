@@ -9,14 +9,17 @@ describes the modules and the patterns recording data follows.
 
 from __future__ import annotations
 
-from functools import lru_cache
-from importlib.metadata import version
+import functools
+from collections import defaultdict
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
-from rdflib import Graph, URIRef
-from rdflib.namespace import OWL, RDFS
+from activitykg import __version__
 
-from activitykg.ontology.namespaces import ONTOLOGY, SOMA, module_iri
+if TYPE_CHECKING:  # rdflib is imported by what returns its objects: a build never loads it
+    from rdflib import Graph, URIRef
+
+    from activitykg.ontology.namespaces import ONTOLOGY
 
 __all__ = ["CREATED", "CREATOR", "LICENSE", "MODULES", "ONTOLOGY", "SOURCES", "VERSION", "container_classes", "load",
            "merged", "ontology_iri", "source_file"]
@@ -27,7 +30,7 @@ SOURCES = Path(__file__).resolve().parent
 MODULES: tuple[str, ...] = ("external", "core", "body", "fluents", "spatial", "motion", "temporal", "interactions",
                             "activitykg")
 #: The release the sources describe (``owl:versionInfo``): the package's version.
-VERSION = version("activitykg")
+VERSION = __version__
 CREATOR = "activitykg developers"
 LICENSE = "https://spdx.org/licenses/MIT"
 CREATED = "2026-12-14"
@@ -40,13 +43,25 @@ def source_file(module: str) -> Path:
     return SOURCES / f"{module}.ttl"
 
 
+def __getattr__(name: str) -> Any:
+    if name == "ONTOLOGY":  # the ontology's IRI as an rdflib term (a string: activitykg.ontology.iris.ONTOLOGY)
+        from activitykg.ontology.namespaces import ONTOLOGY
+
+        return ONTOLOGY
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
 def ontology_iri(module: str) -> URIRef:
     """The ``owl:Ontology`` IRI of a module (the whole ontology for ``activitykg``)."""
+    from activitykg.ontology.namespaces import ONTOLOGY, module_iri
+
     return ONTOLOGY if module == "activitykg" else module_iri(module)
 
 
 def load(modules: tuple[str, ...] = MODULES) -> Graph:
     """The given modules (all by default) parsed into one rdflib graph, headers and imports included."""
+    from rdflib import Graph
+
     graph = Graph()
     for module in modules:
         graph.parse(source_file(module), format="turtle")
@@ -60,6 +75,10 @@ def merged() -> Graph:
     content is all here), so that Protégé, owlready2 or KnowRob load one file without looking up
     module IRIs; ``dcterms:hasPart`` still names the modules.
     """
+    from rdflib.namespace import OWL
+
+    from activitykg.ontology.namespaces import ONTOLOGY, module_iri
+
     graph = load()
     for module in MODULES:
         if module != "activitykg":
@@ -68,14 +87,28 @@ def merged() -> Graph:
     return graph
 
 
-@lru_cache(maxsize=1)
-def container_classes() -> frozenset[URIRef]:
-    """The object classes of the ontology that are containers: subclasses of ``soma:DesignedContainer``.
+@functools.cache
+def container_classes() -> frozenset[str]:
+    """IRIs of the object classes of the ontology that are containers: subclasses of ``soma:DesignedContainer``.
 
     Read from the Turtle (``external.ttl`` states which SOMA-HOME classes are containers, ``core.ttl``
     which of the project's classes specialise them), so a recording's graph can say which of its
-    objects are containers without a reasoner.
+    objects are containers without a reasoner. Parsed by pyoxigraph: a build never loads rdflib.
     """
-    graph = load(("external", "core"))
-    return frozenset(c for c in graph.transitive_subjects(RDFS.subClassOf, SOMA.DesignedContainer)
-                     if isinstance(c, URIRef) and c != SOMA.DesignedContainer)
+    import pyoxigraph as ox
+
+    from activitykg.ontology.iris import RDFS, SOMA
+
+    narrower: dict[str, set[str]] = defaultdict(set)
+    for module in ("external", "core"):
+        for triple in ox.parse(path=str(source_file(module)), format=ox.RdfFormat.TURTLE):
+            if (triple.predicate.value == str(RDFS.subClassOf) and isinstance(triple.subject, ox.NamedNode)
+                    and isinstance(triple.object, ox.NamedNode)):
+                narrower[triple.object.value].add(triple.subject.value)
+    found: set[str] = set()
+    frontier = [str(SOMA.DesignedContainer)]
+    while frontier:
+        for cls in narrower[frontier.pop()] - found:
+            found.add(cls)
+            frontier.append(cls)
+    return frozenset(found)

@@ -46,7 +46,7 @@ from activitykg.kg.cli.common import (
 )
 from activitykg.kg.locations import DEFAULT_STORE, open_store
 from activitykg.kg.store import Store
-from activitykg.ontology.namespaces import DEFAULT_BASE, checked_base
+from activitykg.ontology.iris import DEFAULT_BASE, checked_base
 from activitykg.outputs import written
 
 if TYPE_CHECKING:
@@ -139,9 +139,8 @@ def build_command(
 
 def _publisher(publish_from: str, store: str) -> Endpoint | None:
     """The endpoint the workers write into (``--publish-from workers``), or None when the parent loads."""
-    from activitykg.kg.locations import TOKEN_ENV
+    from activitykg.kg.locations import TOKEN_ENV, is_endpoint  # not kg.remote: it imports httpx
     from activitykg.kg.pipeline import Endpoint
-    from activitykg.kg.remote import is_endpoint
 
     if publish_from not in PUBLISHERS:
         raise ConfigError(f"--publish-from: {publish_from!r} is not one of {', '.join(PUBLISHERS)}")
