@@ -123,6 +123,7 @@ class OWL(Vocabulary):
 class XSD(Vocabulary):
     _NS = "http://www.w3.org/2001/XMLSchema#"
     string: str
+    boolean: str
     integer: str
     decimal: str
     double: str
