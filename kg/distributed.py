@@ -23,12 +23,17 @@ What a user has to know:
 
 from __future__ import annotations
 
+import importlib.util
 import logging
+import multiprocessing
+import multiprocessing.context
+import multiprocessing.forkserver
 import os
 import warnings
 import zlib
 from collections import defaultdict
 from collections.abc import Iterator
+from contextlib import suppress
 from dataclasses import dataclass, replace
 from importlib.metadata import version
 from pathlib import Path
@@ -55,6 +60,15 @@ WORKERS_SECONDS = 120
 COMPRESSION = 1
 #: The dashboard's usual port; if it is taken Dask picks another, and the link printed says which.
 DASHBOARD = ":8787"
+#: Seconds the client and a local cluster get to close, once every result is in (they take a fraction of one).
+CLOSE_SECONDS = 10
+#: The configuration of a ``local:N`` cluster. Its workers are forked from one server process that has imported
+#: :data:`PRELOAD` (Dask's default, ``spawn``, starts a fresh interpreter per worker, which imports everything
+#: anew, this command's own modules included: seconds per worker); and they run without Dask's statistical
+#: profiler, which samples each task's stack 100 times a second: 15 % of a build's CPU.
+LOCAL_CONFIG = {"distributed.worker.multiprocessing-method": "forkserver", "distributed.worker.profile.enabled": False}
+#: What the fork server of a ``local:N`` cluster imports before it forks the workers: what a task needs.
+PRELOAD = ("__main__", "distributed", "activitykg.kg.distributed", "activitykg.kg.pipeline", "activitykg.kg.rl")
 SCHEDULER_FORMS = ("local:N (a Dask cluster of N worker processes on this machine), a scheduler address such as "
                    "tcp://HOST:8786, or the JSON file `dask scheduler --scheduler-file` writes")
 
@@ -135,6 +149,39 @@ def _distributed(scheduler: str) -> ModuleType:
     return distributed
 
 
+def checked_scheduler(scheduler: str) -> None:
+    """A :class:`ConfigError` if ``scheduler`` is malformed or Dask is not installed: what can be said before
+    anything starts, without importing Dask."""
+    if local_workers(scheduler) is None:
+        checked_address(scheduler)
+    if importlib.util.find_spec("distributed") is None:
+        _distributed(scheduler)
+
+
+def _start_forkserver() -> None:
+    """Start the fork server that ``local:N``'s workers come from, importing :data:`PRELOAD`, while this
+    process starts the scheduler (it would start with the first worker, which would then wait for it).
+
+    Through Python's ``multiprocessing`` API: Dask's own preload list, set on first use, would import Dask's
+    optional packages instead. A forked worker has the server's environment, so the server gets what Dask's
+    nanny sets before it starts a worker (``distributed.nanny.pre-spawn-environ``, a fixed ``PYTHONHASHSEED``).
+    """
+    import dask
+    from distributed.utils import get_mp_context
+
+    context = get_mp_context()
+    if not isinstance(context, multiprocessing.context.ForkServerContext):
+        return
+    config = dask.config.get("distributed.nanny.pre-spawn-environ")  # as the nanny reads it: ours overrides
+    environ = {name: str(value) for name, value in ((n, os.environ.get(n, v)) for n, v in config.items())
+               if value is not None}
+    if environ.get("PYTHONHASHSEED") in (None, "0"):
+        environ["PYTHONHASHSEED"] = "6640"  # the nanny's: the same hashes on every worker
+    os.environ.update(environ)
+    context.set_forkserver_preload(list(PRELOAD))
+    multiprocessing.forkserver.ensure_running()
+
+
 def local_workers(scheduler: str) -> int | None:
     """N for ``local:N`` (``local`` alone: the number of cores); None for a scheduler elsewhere."""
     if scheduler == "local":
@@ -170,21 +217,30 @@ class DaskCluster:
     """
 
     def __init__(self, scheduler: str) -> None:
-        """Connect to ``scheduler`` (see :data:`SCHEDULER_FORMS`) and wait until it has a worker."""
+        """Connect to ``scheduler`` (see :data:`SCHEDULER_FORMS`) and wait until it has a worker (``local:N``:
+        until its N workers run)."""
+        checked_scheduler(scheduler)
         distributed = _distributed(scheduler)
         self.scheduler = scheduler
         self.local: LocalCluster | None = None
+        self._config: Any = None
         self._run = uuid4().hex
         self._attempts: dict[str, list[str]] = defaultdict(list)
         count = local_workers(scheduler)
         if count is not None:
             import dask
 
-            # Dask's statistical profiler samples each task's stack 100 times a second: 15 % of a build's CPU.
-            with warnings.catch_warnings(), dask.config.set({"distributed.worker.profile.enabled": False}):
-                warnings.simplefilter("ignore", UserWarning)  # "port 8787 is in use": the link printed names the port
+            # Held while the cluster runs: a nanny restarting a killed worker forks it from the same server.
+            self._config = dask.config.set(LOCAL_CONFIG)
+            _start_forkserver()
+            # "Port 8787 is in use, hosting on another": the link printed names the port the dashboard got.
+            warnings.filterwarnings("ignore", message=r"Port \d+ is already in use", category=UserWarning)
+            try:
                 self.local = distributed.LocalCluster(n_workers=count, threads_per_worker=1, processes=True,
                                                       dashboard_address=DASHBOARD, silence_logs=logging.CRITICAL)
+            except BaseException:
+                self._config.__exit__(None, None, None)
+                raise
             self.client: Client = distributed.Client(self.local)
         else:
             address = checked_address(scheduler)
@@ -209,10 +265,18 @@ class DaskCluster:
         self.close()
 
     def close(self) -> None:
-        """Close the client, and stop the local cluster if this object started it."""
-        self.client.close()
-        if self.local is not None:
-            self.local.close()
+        """Close the client, and stop the local cluster if this object started it (by then every result is in,
+        so nothing is waited for longer than :data:`CLOSE_SECONDS`)."""
+        try:
+            with suppress(TimeoutError):  # the results are in: a straggling goodbye loses nothing
+                self.client.close(timeout=CLOSE_SECONDS)
+            if self.local is not None:
+                with suppress(TimeoutError):  # the workers are daemons of this process: they end with it
+                    self.local.close(timeout=CLOSE_SECONDS)
+        finally:
+            if self._config is not None:
+                self._config.__exit__(None, None, None)
+                self._config = None
 
     @property
     def address(self) -> str:
