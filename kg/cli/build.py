@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import os
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
+from concurrent.futures import ThreadPoolExecutor
 from contextlib import contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
@@ -117,22 +118,25 @@ def build_command(
     if classifier not in classification.CLASSIFIERS:
         raise ConfigError(f"--classifier: {classifier!r} is not one of {', '.join(classification.CLASSIFIERS)}")
     settings = Settings(config, checked_base(base), classifier)
-    paths = discover(recording, format)
-    if not paths:
-        raise RecordingError(recording, "holds no recordings of a known format")
-    if fluents_out is not None and len(paths) > 1:
-        raise ConfigError("--fluents-out takes one recording; give a recording, not a folder")
     if scheduler is not None and workers is not None:
         raise ConfigError("--workers and --scheduler: give one (--scheduler local:N starts N Dask worker processes)")
     endpoint = _publisher(publish_from, store)
     options = reader_options(rate, bodies, units)
-    with open_store(store) as target, _cluster(scheduler) as cluster:
-        if cluster is not None:
-            console.print(cluster.describe(), soft_wrap=True, highlight=False)
-            cluster.check(paths, endpoint)
-        failed = _build_into(target, paths, format, options, settings, workers or default_workers(), fluents_out,
-                             cluster, endpoint)
-        console.print(f"store {store}: {target.triples()} triples in {len(target.graphs())} graphs", soft_wrap=True)
+    with _cluster(scheduler) as started:  # the cluster starts while the recordings are found and the store opened
+        paths = discover(recording, format)
+        if not paths:
+            raise RecordingError(recording, "holds no recordings of a known format")
+        if fluents_out is not None and len(paths) > 1:
+            raise ConfigError("--fluents-out takes one recording; give a recording, not a folder")
+        with open_store(store) as target:
+            cluster = started()
+            if cluster is not None:
+                console.print(cluster.describe(), soft_wrap=True, highlight=False)
+                cluster.check(paths, endpoint)
+            failed = _build_into(target, paths, format, options, settings, workers or default_workers(), fluents_out,
+                                 cluster, endpoint)
+            console.print(f"store {store}: {target.triples()} triples in {len(target.graphs())} graphs",
+                          soft_wrap=True)
     if failed:
         raise typer.Exit(code=2)
 
@@ -154,15 +158,23 @@ def _publisher(publish_from: str, store: str) -> Endpoint | None:
 
 
 @contextmanager
-def _cluster(scheduler: str | None) -> Iterator[DaskCluster | None]:
-    """The Dask cluster of ``--scheduler`` while the build runs (None without it)."""
+def _cluster(scheduler: str | None) -> Iterator[Callable[[], DaskCluster | None]]:
+    """The Dask cluster of ``--scheduler``, started (or connected to) in a thread of its own while the caller
+    goes on: the function yielded waits for it, and returns None without ``--scheduler``. The cluster is
+    closed on leaving; if the caller fails first, its error is the one raised."""
     if scheduler is None:
-        yield None
+        yield lambda: None
         return
-    from activitykg.kg.distributed import DaskCluster
+    from activitykg.kg.distributed import DaskCluster, checked_scheduler
 
-    with DaskCluster(scheduler) as cluster:
-        yield cluster
+    checked_scheduler(scheduler)  # a malformed --scheduler or no Dask: said at once, before anything starts
+    with ThreadPoolExecutor(max_workers=1, thread_name_prefix="activitykg-dask") as pool:
+        starting = pool.submit(DaskCluster, scheduler)
+        try:
+            yield starting.result
+        finally:
+            if starting.exception() is None:  # waits for the start to end; its error, if any, the caller raised
+                starting.result().close()
 
 
 def _build_into(store: Store, paths: list[Path], format: str | None, options: dict[str, object],
