@@ -122,21 +122,21 @@ def build_command(
         raise ConfigError("--workers and --scheduler: give one (--scheduler local:N starts N Dask worker processes)")
     endpoint = _publisher(publish_from, store)
     options = reader_options(rate, bodies, units)
-    with _cluster(scheduler) as started:  # the cluster starts while the recordings are found and the store opened
-        paths = discover(recording, format)
-        if not paths:
-            raise RecordingError(recording, "holds no recordings of a known format")
-        if fluents_out is not None and len(paths) > 1:
-            raise ConfigError("--fluents-out takes one recording; give a recording, not a folder")
-        with open_store(store) as target:
-            cluster = started()
-            if cluster is not None:
-                console.print(cluster.describe(), soft_wrap=True, highlight=False)
-                cluster.check(paths, endpoint)
-            failed = _build_into(target, paths, format, options, settings, workers or default_workers(), fluents_out,
-                                 cluster, endpoint)
-            console.print(f"store {store}: {target.triples()} triples in {len(target.graphs())} graphs",
-                          soft_wrap=True)
+    paths = discover(recording, format)  # before the cluster starts: a wrong folder is said at once
+    if not paths:
+        raise RecordingError(recording, "holds no recordings of a known format")
+    if fluents_out is not None and len(paths) > 1:
+        raise ConfigError("--fluents-out takes one recording; give a recording, not a folder")
+    # the cluster starts (in a thread) while the store is opened
+    with _cluster(scheduler) as started, open_store(store) as target:
+        cluster = started()
+        if cluster is not None:
+            console.print(cluster.describe(), soft_wrap=True, highlight=False)
+            cluster.check(paths, endpoint)
+        failed = _build_into(target, paths, format, options, settings, workers or default_workers(), fluents_out,
+                             cluster, endpoint)
+        console.print(f"store {store}: {target.triples()} triples in {len(target.graphs())} graphs",
+                      soft_wrap=True)
     if failed:
         raise typer.Exit(code=2)
 
@@ -161,7 +161,8 @@ def _publisher(publish_from: str, store: str) -> Endpoint | None:
 def _cluster(scheduler: str | None) -> Iterator[Callable[[], DaskCluster | None]]:
     """The Dask cluster of ``--scheduler``, started (or connected to) in a thread of its own while the caller
     goes on: the function yielded waits for it, and returns None without ``--scheduler``. The cluster is
-    closed on leaving; if the caller fails first, its error is the one raised."""
+    closed on leaving; if the caller fails first (say, the store is in use), its error is the one raised,
+    once the start has ended."""
     if scheduler is None:
         yield lambda: None
         return
