@@ -115,3 +115,152 @@ def quantise(values: np.ndarray, boundaries: tuple[float, ...], margin: float = 
     for boundary in boundaries:
         code += hysteresis(values, boundary - margin, boundary + margin)
     return np.where(np.isnan(values), np.int8(UNKNOWN), code).astype(np.int8)
+
+
+def settle(codes: np.ndarray, code: int, rest: int, values: np.ndarray, times: np.ndarray, window: float,
+           reach: float, keep: float = 0.0, shrink: bool = False) -> np.ndarray:
+    """``(T, P)`` codes whose runs of ``code`` begin and end where the movement does, not where a threshold is crossed.
+
+    A threshold on a smoothed rate (a speed, a closing speed) finds a movement safely above the
+    noise, but late at its start and early — or, where noise keeps the rate up, late — at its end,
+    by however long the rate takes to get through the threshold. So each run of ``code`` (a
+    movement found by the threshold) is given the onset where the tangent of ``values`` at its
+    steepest rise near the run's start meets zero, and the offset where the tangent at its steepest
+    fall near the run's end does (the tangent method of biomechanics' movement onsets): the steepest
+    part of a rise stands far above any noise, and a minimum-jerk movement's tangent meets zero
+    within a fifteenth of its duration of the real start. ``values`` ``(T, P)`` is the rate that is
+    positive during the movement (NaN unknown); its rise and fall are the slopes of local line fits
+    over ``window`` seconds, looked for within ``reach`` seconds of the run's boundaries, and a
+    boundary moves by at most ``reach``. A run grows only into
+    neighbouring frames of code ``rest`` (a stationary spell, a pair neither nearing nor receding),
+    of which it leaves at least ``keep`` seconds (a pause between two movements stays a pause; the
+    runs on both sides of one share what it can spare). A run whose tangent meets zero inside it
+    keeps that boundary, or with ``shrink`` has it moved in (keeping ``keep`` seconds of the run).
+    """
+    n_frames, n_pairs = codes.shape
+    if n_frames < 3:
+        return codes
+    fitted, slope = local_fit(times, values, window)
+    bound = max(1, round(reach / float(np.median(np.diff(times)))))
+    flat_codes = codes.T.reshape(-1)
+    r_first, r_last, r_code = _runs(flat_codes, n_frames)
+    on = np.flatnonzero(r_code == code)
+    if not len(on):
+        return codes
+    offsets = np.arange(-bound, bound + 1)
+    flat_fit, flat_slope = fitted.T.reshape(-1), slope.T.reshape(-1)
+    flat_times = np.tile(times, n_pairs)
+    column_start = (r_first[on] // n_frames) * n_frames
+    column_end = column_start + n_frames - 1
+    # How far a run may grow each way: through the neighbouring run when it is a ``rest`` run (not past
+    # it: beyond is another movement or an unknown frame), and at most ``bound`` frames.
+    before = np.where(on > 0, on - 1, 0)
+    after = np.where(on < len(r_code) - 1, on + 1, len(r_code) - 1)
+    grow_back = (on > 0) & (r_code[before] == rest) & (r_first[before] >= column_start)
+    grow_on = (on < len(r_code) - 1) & (r_code[after] == rest) & (r_last[after] <= column_end)
+    # What a rest run can spare: all but ``keep`` seconds of it, half to each side when runs of ``code`` border
+    # it on both.
+    period = float(np.median(np.diff(times)))
+    kept = int(np.ceil(keep / period - 1e-6)) if keep > 0 else 0
+    spare = np.maximum(r_last - r_first + 1 - kept, 0)
+    shared = np.zeros(len(r_code), dtype=bool)
+    shared[1:-1] = (r_code[:-2] == code) & (r_code[2:] == code) & (r_first[2:] // n_frames == r_first[:-2] // n_frames)
+    spare = np.where(shared, spare // 2, spare)
+    lo = np.where(grow_back, np.maximum(r_last[before] + 1 - spare[before], r_first[on] - bound), r_first[on])
+    hi = np.where(grow_on, np.minimum(r_first[after] - 1 + spare[after], r_last[on] + bound), r_last[on])
+
+    def tangent_zero(anchor: np.ndarray, low: np.ndarray, high: np.ndarray, sign: float) -> np.ndarray:
+        """Time where the tangent at the steepest rise (``sign`` 1) or fall (-1) around ``anchor`` meets zero."""
+        frames = anchor[:, None] + offsets[None, :]
+        inside = (frames >= low[:, None]) & (frames <= high[:, None])
+        frames = np.clip(frames, 0, len(flat_codes) - 1)
+        steep = np.where(inside, sign * flat_slope[frames], np.nan)
+        steep = np.where(np.isfinite(steep) & np.isfinite(flat_fit[frames]), steep, -np.inf)
+        k = frames[np.arange(len(anchor)), np.argmax(steep, axis=1)]
+        rate, level = sign * flat_slope[k], flat_fit[k]
+        with np.errstate(invalid="ignore", divide="ignore"):
+            zero = flat_times[k] - sign * level / rate
+        return np.where((rate > 0) & (level > 0), zero, np.nan)
+
+    # The rise is looked for from the farthest the start may move to a window past it; the fall likewise.
+    start = tangent_zero(r_first[on], lo, np.minimum(r_last[on], r_first[on] + bound), 1.0)
+    end = tangent_zero(r_last[on], np.maximum(r_first[on], r_last[on] - bound), hi, -1.0)
+    marks = np.zeros(len(flat_codes) + 1, dtype=np.int64)
+    # The frames between a run and its tangent's zero: from the first frame at or after the zero before
+    # the run, and up to the last frame at or before the zero after it.
+    new_first = np.maximum(lo, column_start + np.minimum(np.searchsorted(times, start, side="left"), n_frames - 1))
+    back = grow_back & np.isfinite(start) & (new_first < r_first[on])
+    np.add.at(marks, new_first[back], 1)
+    np.add.at(marks, r_first[on][back], -1)
+    new_last = np.minimum(hi, column_start + np.maximum(np.searchsorted(times, end, side="right") - 1, 0))
+    ahead = grow_on & np.isfinite(end) & (new_last > r_last[on])
+    np.add.at(marks, r_last[on][ahead] + 1, 1)
+    np.add.at(marks, new_last[ahead] + 1, -1)
+    grown = np.cumsum(marks[:-1]) > 0
+    out = np.where(grown & (flat_codes == rest), np.int8(code), flat_codes).astype(codes.dtype)
+    if shrink:
+        # A boundary whose tangent meets zero inside the run moves in (noise that kept a rate above the threshold
+        # after the movement ended), as long as the run keeps ``keep`` seconds.
+        inner_first = np.maximum(r_first[on], column_start + np.minimum(
+            np.searchsorted(times, start, side="left"), n_frames - 1))
+        inner_last = np.minimum(r_last[on], column_start + np.maximum(np.searchsorted(times, end, side="right") - 1, 0))
+        inner_first = np.where(np.isfinite(start), inner_first, r_first[on])
+        inner_last = np.where(np.isfinite(end), inner_last, r_last[on])
+        fits = inner_last - inner_first + 1 >= max(kept, 1)
+        cut = np.zeros(len(flat_codes) + 1, dtype=np.int64)
+        late = fits & (inner_first > r_first[on])
+        np.add.at(cut, r_first[on][late], 1)
+        np.add.at(cut, inner_first[late], -1)
+        early = fits & (inner_last < r_last[on])
+        np.add.at(cut, inner_last[early] + 1, 1)
+        np.add.at(cut, r_last[on][early] + 1, -1)
+        out = np.where(np.cumsum(cut[:-1]) > 0, codes.dtype.type(rest), out)
+    return out.reshape(n_pairs, n_frames).T.copy()
+
+
+def _runs(flat: np.ndarray, n_frames: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``(first, last, code)`` of the maximal runs of equal codes in ``flat`` (columns of ``n_frames`` one after
+    another; a run never spans two columns)."""
+    starts = np.ones(flat.shape, dtype=bool)
+    np.not_equal(flat[1:], flat[:-1], out=starts[1:])
+    starts[::n_frames] = True
+    first = np.flatnonzero(starts)
+    last = np.append(first[1:], flat.size) - 1
+    return first, last, flat[first]
+
+
+def split_at_pauses(codes: np.ndarray, values: np.ndarray, ratio: float) -> np.ndarray:
+    """``(T, P)`` codes whose runs of 1 (movements) are cut where the movement pauses: at the slowest frame of each
+    stretch in which ``values`` (the rate, ``(T, P)``) is below ``ratio`` times both the fastest it was before in
+    the run and the fastest it is after — two movements one after the other, such as a lift and the carrying
+    that follows it, whose speed dips between them without falling below the threshold that found them.
+
+    That frame becomes 0, so the runs on both sides are two intervals; a run without such a dip is kept whole.
+    """
+    n_frames, n_pairs = codes.shape
+    flat = codes.T.reshape(-1)
+    rate = values.T.reshape(-1)
+    inside = (flat == 1) & np.isfinite(rate)
+    if not inside.any():
+        return codes
+    first, _, _ = _runs(inside.astype(np.int8), n_frames)
+    run = np.repeat(np.arange(len(first)), np.diff(np.append(first, flat.size)))
+    low = float(np.min(rate[inside]))
+    span = float(np.max(rate[inside])) - low + 1.0
+    # Running maxima within each run, forwards and backwards: offsets per run keep one run's values from the next.
+    shifted = np.where(inside, rate - low, -1.0)
+    before = np.maximum.accumulate(shifted + run * span) - run * span
+    after = (np.maximum.accumulate((shifted + (len(first) - run) * span)[::-1]) - (len(first) - run)[::-1] * span)[::-1]
+    dip = inside & (rate < ratio * (np.minimum(before, after) + low))
+    if not dip.any():
+        return codes
+    members = np.flatnonzero(dip)
+    opens = np.ones(len(members), dtype=bool)
+    opens[1:] = (np.diff(members) > 1) | (members[1:] % n_frames == 0)
+    region = np.cumsum(opens) - 1
+    slowest = np.full(region[-1] + 1, np.inf)
+    np.minimum.at(slowest, region, rate[members])
+    at = members[rate[members] == slowest[region]]
+    cut = flat.copy()
+    cut[at] = 0
+    return cut.reshape(n_pairs, n_frames).T.copy()

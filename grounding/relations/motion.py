@@ -25,6 +25,11 @@ from activitykg.grounding.geometry import angle_between, unit, up_vector
 from activitykg.grounding.recording import Space
 from activitykg.grounding.signals import derivative, hysteresis, quantise, window_frames
 
+#: Where a movement's rate falls below this fraction of its peaks on both sides, one movement has ended and the next
+#: begun (a lift and the carrying after it): movements are segmented at such speed minima. A half is far below any
+#: wobble of a steady movement's smoothed speed and far above the dip between two separate movements.
+PAUSE_RATIO = 0.5
+
 
 def above_threshold(values: np.ndarray, threshold: float, margin: float = 0.0) -> np.ndarray:
     """``(T, ...)`` int8 1 where values reach ``threshold + margin``, until they fall below ``threshold - margin``."""

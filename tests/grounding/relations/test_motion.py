@@ -8,11 +8,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from activitykg.families import UNKNOWN, family
+from activitykg.grounding.fluents import Runs
 from activitykg.grounding.geometry import unit
 from activitykg.grounding.recording import Space
 from activitykg.grounding.relations import motion, pair_motion, qtc, transitions
 from activitykg.grounding.relations.codes import converse
-from activitykg.grounding.signals import derivative, local_fit
+from activitykg.grounding.signals import derivative, local_fit, settle, split_at_pauses
 
 RATE = 30.0
 T = np.arange(90) / RATE  # three seconds
@@ -156,3 +157,36 @@ def test_merging_splitting_and_moving_into_out_of_from_rcc8_codes():
 
 def test_unit_of_zero_is_nan():
     assert np.isnan(unit(np.zeros(3))).all()
+
+
+def _minimum_jerk_speed(times: np.ndarray, start: float, duration: float, distance: float) -> np.ndarray:
+    tau = np.clip((times - start) / duration, 0.0, 1.0)
+    return distance / duration * 30.0 * tau**2 * (1.0 - tau) ** 2
+
+
+def test_settled_movements_begin_and_end_where_the_speed_does_not_where_it_crosses_the_threshold():
+    times = np.arange(120) / RATE
+    speed = _minimum_jerk_speed(times, 1.0, 1.0, 0.2)[:, None]  # 0.2 m in one second, from 1 s to 2 s
+    found = motion.moving(speed, 0.12, 0.02)  # a noisy recording's raised threshold: found late, left early
+    settled = settle(found, 1, 0, speed, times, 0.2, 0.25, 0.2, shrink=True)
+    begin, end = times[np.flatnonzero(found[:, 0] == 1)[[0, -1]]]
+    assert begin >= 1.15 and end <= 1.85
+    begin, end = times[np.flatnonzero(settled[:, 0] == 1)[[0, -1]]]
+    assert abs(begin - 1.0) <= 0.1 and abs(end - 2.0) <= 0.1
+    # A run grows only into rest frames, and keeps the boundary where its tangent meets zero inside it.
+    blocked = np.where(times < 1.1, UNKNOWN, found[:, 0]).astype(np.int8)[:, None]
+    assert (settle(blocked, 1, 0, speed, times, 0.2, 0.25, 0.2)[times < 1.1] == UNKNOWN).all()
+
+
+def test_a_lift_and_the_carrying_after_it_are_two_movements_where_the_speed_dips_between_them():
+    times = np.arange(120) / RATE
+    speed = (_minimum_jerk_speed(times, 0.5, 0.5, 0.12) + _minimum_jerk_speed(times, 0.9, 1.5, 0.3))[:, None]
+    speed = speed + 0.03  # the floor noise gives a still entity's smoothed speed
+    found = motion.moving(speed, 0.05, 0.02)
+    assert len(Runs.of(found).code[Runs.of(found).code == 1]) == 1  # one run: the dip stays above the threshold
+    cut = split_at_pauses(found, speed, motion.PAUSE_RATIO)
+    runs = Runs.of(cut)
+    ends = times[runs.last[runs.code == 1]]
+    assert len(ends) == 2 and abs(ends[0] - 1.0) <= 0.1
+    steady = 0.2 + 0.02 * np.sin(times * 20.0)[:, None]  # a steady movement's wobble is no pause
+    assert (split_at_pauses(np.ones_like(found), steady, motion.PAUSE_RATIO) == 1).all()
