@@ -13,13 +13,23 @@ relations are grounded (:func:`calibrate`):
   sensor sees) and how many fixed-size boxes around a tracked centre
   (:func:`activitykg.grounding.readers.inference.fixed_boxes`).
 
+Where the noise sets the touch tolerance (it is more than the configured one), a box's faces jitter
+from frame to frame by as much as things touch within: a cup standing on a table would be lifted
+off it and put back every few frames. Such a recording's pair relations are decided on its boxes
+smoothed by the local line fits that smooth its positions (``smooth_boxes``), which keep a
+movement's timing (a line fit follows a steady movement exactly) and cut the jitter to a quarter;
+the tolerances stay those of the raw noise. A recording whose noise is below the configured
+tolerance (the KIT takes, by a factor of three) keeps its boxes as they are.
+
 The gap between two boxes carries the noise of two faces, so touching allows for
 ``topology.noise_multiple`` standard deviations of it: the touch tolerance is the larger of the
 configured ``topology.touch_tolerance`` (the least gap that counts as touching whatever the
 noise) and ``noise_multiple × √2 × noise``; release keeps the configured hysteresis band above
 it. Likewise the noise gives a still entity a smoothed velocity (:func:`slope_noise`): the speed
 above which things move is raised, where it must be, so that a still entity's noise keeps its
-``motion.noise_multiple`` standard deviations below the still threshold. The :class:`Calibration`
+``motion.noise_multiple`` standard deviations below the still threshold, and so is the speed
+towards or away from another entity at which nearing and receding start (a still entity's
+velocity along one direction). The :class:`Calibration`
 is written into the recording's metadata in the knowledge graph, so a user sees which tolerances
 a recording was grounded with, and why.
 """
@@ -58,6 +68,15 @@ class Calibration:
     #: Speed above which an entity moves (with the configured hysteresis below it): the configured one, or
     #: more where the noise makes still things seem to move that fast.
     speed: float
+    #: Speed towards or away from another entity at which nearing or receding starts (with the configured hysteresis
+    #: below it): the configured one, or more where the noise of a still entity's velocity along one direction (the
+    #: slope noise of one axis) would come within ``motion.noise_multiple`` standard deviations of the threshold
+    #: below which nearing and receding end.
+    approach: float = 0.0
+    #: Whether the boxes' noise is what sets the touch tolerance (it is more than the configured one): then their
+    #: gaps jitter by as much as things touch within, and the pair relations are decided on the boxes smoothed
+    #: like the positions (the local line fits of ``motion.smoothing``), whose faces jitter by a quarter of that.
+    smooth_boxes: bool = False
 
     def box_kind(self, i: int) -> str:
         """``"fixed"`` or ``"segmented"``: what the boxes of the histories' entity ``i`` are."""
@@ -88,13 +107,16 @@ def calibrate(h: Histories, config: GroundingConfig, scale: float = 1.0) -> Cali
     upright = np.isfinite(h.upright).all(axis=-1).any(axis=0)
     shows_tilt = tuple(bool(upright[i]) or not fixed[i] for i in range(h.n_entities))
     noise = noise if math.isfinite(noise) else 0.0
-    touch = max(t.touch_tolerance * scale, t.noise_multiple * math.sqrt(2.0) * noise)
+    noisy_gap = t.noise_multiple * math.sqrt(2.0) * noise
+    touch = max(t.touch_tolerance * scale, noisy_gap)
     # The still threshold (speed minus its hysteresis) stays above the speed noise gives a still entity (the
     # slope noise of three axes).
     slope = noise * slope_noise(h.times, m.smoothing)
     speed = max(m.speed * scale, m.noise_multiple * math.sqrt(3.0) * slope + m.speed_hysteresis * scale)
+    approach = max(m.approach_speed * scale, m.noise_multiple * slope + m.approach_hysteresis * scale)
     release = touch + (t.release_tolerance - t.touch_tolerance) * scale
-    return Calibration(float(noise), fixed, shows_tilt, touch, release, speed)
+    return Calibration(float(noise), fixed, shows_tilt, touch, release, speed, approach,
+                       noisy_gap > t.touch_tolerance * scale)
 
 
 def slope_noise(times: np.ndarray, smoothing: float) -> float:

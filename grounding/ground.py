@@ -50,7 +50,7 @@ from activitykg.grounding.relations.codes import converse, holds, rcc5_from_rcc8
 from activitykg.grounding.relations.qdc import qdc
 from activitykg.grounding.relations.rcc import rcc8_boxes, stabilise
 from activitykg.grounding.relations.size import size_relation
-from activitykg.grounding.signals import local_fit
+from activitykg.grounding.signals import local_fit, settle, split_at_pauses
 
 Progress = Callable[[int, int], None]
 
@@ -109,14 +109,16 @@ class _Thresholds:
     approach_margin: float
     together: float
     carry: float
+    smooth_boxes: bool
 
     @staticmethod
     def of(config: GroundingConfig, scale: float, calibration: Calibration) -> _Thresholds:
         m, d = config.motion, config.distance
         return _Thresholds(calibration.touch, calibration.release, d.adjacent * scale,
                            d.far * scale, d.hysteresis * scale, calibration.speed, m.speed_hysteresis * scale,
-                           m.approach_speed * scale, m.approach_hysteresis * scale, m.together_speed * scale,
-                           m.carry_distance * scale)
+                           calibration.approach or m.approach_speed * scale, m.approach_hysteresis * scale,
+                           m.together_speed * scale,
+                           m.carry_distance * scale, calibration.smooth_boxes)
 
 
 @dataclass(frozen=True, eq=False)
@@ -156,7 +158,8 @@ def ground_histories(h: Histories, config: GroundingConfig, *, progress: Progres
     if progress:
         progress(1, total)
     observer = _observer(h, config)
-    gather = PairGather({"boxes": h.boxes, "points": h.points, "forward": h.forward, "segments": h.segments,
+    boxes = _smoothed_boxes(h, config) if limits.smooth_boxes else h.boxes
+    gather = PairGather({"boxes": boxes, "points": h.points, "forward": h.forward, "segments": h.segments,
                          "position": kin.position, "velocity": kin.velocity})
     for done, chunk in enumerate(chunks, start=2):
         _pair_relations(_Chunk(h, config, limits, kin, gather, builder, wanted, families, observer,
@@ -193,6 +196,35 @@ def _kinematics(h: Histories, config: GroundingConfig, limits: _Thresholds) -> _
     return _Kinematics(position, velocity, moving)
 
 
+def _settled(codes: np.ndarray, code: int, rest: int, rate: np.ndarray, times: np.ndarray,
+             config: GroundingConfig) -> np.ndarray:
+    """Debounced codes whose runs of ``code`` (movements found by a threshold on ``rate``) begin and end where the
+    movement does (:func:`activitykg.grounding.signals.settle`), debounced again.
+
+    The rise and fall are fitted over ``fluents.min_duration`` (the shortest stretch fluents resolve), and a
+    boundary moves by at most half of ``motion.smoothing``: the smoothing fit that gives the rates lets a
+    movement show that much before it starts and after it ends.
+    """
+    short = config.fluents.min_duration
+    settled = settle(codes, code, rest, rate, times, short, config.motion.smoothing / 2, short, shrink=True)
+    return debounce(settled, times, short)
+
+
+def _smoothed_boxes(h: Histories, config: GroundingConfig) -> np.ndarray:
+    """``(T, N, 2, D)`` the boxes smoothed by the local line fits that smooth positions (a face fitted below the
+    opposite one meets it halfway)."""
+    parts = []
+    for entities in _entity_blocks(h):
+        faces = h.boxes[:, entities]
+        fitted = local_fit(h.times, faces.reshape(h.n_frames, faces.shape[1], -1), config.motion.smoothing)[0]
+        parts.append(fitted.reshape(faces.shape))
+    boxes = np.concatenate(parts, axis=1) if parts else h.boxes
+    low, high = boxes[..., 0, :], boxes[..., 1, :]
+    middle = 0.5 * (low + high)
+    crossed = low > high
+    return np.stack([np.where(crossed, middle, low), np.where(crossed, middle, high)], axis=-2)
+
+
 def _entity_relations(h: Histories, config: GroundingConfig, limits: _Thresholds, kin: _Kinematics,
                       builder: FluentBuilder, wanted: Callable[[str], bool]) -> None:
     """The one-place motion relations of every entity, a block of entities at a time (bounded memory)."""
@@ -212,8 +244,11 @@ def _block_relations(h: Histories, config: GroundingConfig, limits: _Thresholds,
     add("moving", kin.moving, debounced=True)
     add("stationary", np.where(kin.moving == UNKNOWN, kin.moving, 1 - kin.moving).astype(np.int8), debounced=True)
     up_speed = motion.vertical_speed(kin.velocity, h.space)
-    add("moving-up", motion.above_threshold(up_speed, limits.speed, limits.speed_margin))
-    add("moving-down", motion.above_threshold(-up_speed, limits.speed, limits.speed_margin))
+    for symbol, rate in (("moving-up", up_speed), ("moving-down", -up_speed)):
+        codes = debounce(motion.above_threshold(rate, limits.speed, limits.speed_margin), h.times,
+                         config.fluents.min_duration)
+        # A rise (a fall) ends where the movement pauses before going on (a lift, then the carrying).
+        add(symbol, split_at_pauses(codes, rate, motion.PAUSE_RATIO), debounced=True)
     extents = box_extents(h.boxes)
     for suffix, measure in (("", box_sizes(h.boxes)), ("-vertically", extents[..., h.space.up_axis]),
                             ("-horizontally", np.prod(extents[..., list(horizontal_axes(h.space))], axis=-1))):
@@ -384,6 +419,10 @@ def _relative_motion(c: _Chunk, a: np.ndarray, b: np.ndarray, gap: np.ndarray) -
     if "qtcb" in c.families or c.wants("motion:approaching", "motion:receding"):
         first, second = (c.steady(x) for x in qtc.components(pa, va, pb, vb, limits.approach,
                                                                limits.approach_margin))
+        # Nearing and receding begin and end where the movement towards or away from the other does.
+        a_closing, b_closing = qtc.closing_speeds(pa, va, pb, vb)
+        first, second = (_settled(_settled(x, 0, 1, closing, c.h.times, c.config), 2, 1, -closing, c.h.times, c.config)
+                         for x, closing in ((first, a_closing), (second, b_closing)))
         c.builder.family(family("qtcb"), qtc.combine(first, second), i, j, debounced=True)
         for symbol, value in (("approaching", 0), ("receding", 2)):
             for subject, other, component in ((i, j, first), (j, i, second)):

@@ -5,7 +5,9 @@ fluents that the interaction rules will read (contact, attached, approaching / r
 / down, over) must agree with it — also with 1 cm tracking noise and 10 % dropped frames. The
 time bounds below are what the defaults achieve with margin (measured over seeds 0–3, both routes):
 contact starts 0.0–0.3 s before the hand stops at the cup (its palm touches while still closing)
-and ends 0.0–0.4 s after the scene's release (the hand withdraws slowly at first).
+and ends 0.0–0.4 s after the scene's release (the hand withdraws slowly at first) — or, with noise, up to
+0.1 s before it: boxes whose noise sets the touch tolerance are smoothed (grounding/calibration.py), and
+the smoothing fit centred on the release sees the hand leave a few frames early.
 """
 
 from __future__ import annotations
@@ -47,12 +49,12 @@ def test_the_fluents_tell_the_story_in_time(seed, route, noise, drop):
         arrive, release = seconds(rec, reach.end_frame), seconds(rec, retreat.start_frame)
         contact = table.holds_in("rcc8:c", hand, "cup")
         assert len(contact) == 1, contact  # one unbroken contact while holding
-        assert -0.35 <= contact[0, 0] - arrive <= 0.1 and 0.0 <= contact[0, 1] - release <= 0.45
+        assert -0.35 <= contact[0, 0] - arrive <= 0.1 and -0.1 <= contact[0, 1] - release <= 0.45
         approach = table.holds_in("motion:approaching", hand, "cup")
         first = approach[approach[:, 1] >= seconds(rec, reach.start_frame)][0]
         assert abs(first[0] - seconds(rec, reach.start_frame)) <= 0.2 and abs(first[1] - arrive) <= 0.2
         recede = table.holds_in("motion:receding", hand, "cup")
-        assert np.abs(recede[:, 0] - release).min() <= 0.2
+        assert np.abs(recede[:, 0] - release).min() <= 0.2 + 1e-6  # within 0.2 s, whatever the rounding of the times
     pick, put = segs[("pick_up", HANDS[0])], segs[("put_down", HANDS[1])]
     up = table.holds_in("motion:moving-up", "cup")
     assert abs(up[0, 0] - seconds(rec, pick.start_frame)) <= 0.1
