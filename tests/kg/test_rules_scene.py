@@ -1,16 +1,16 @@
 """The paper's scene: every ground-truth interaction is derived, with its participants, within 0.2 s — and nothing else.
 
 For each variant of ``activitykg.grounding.scenes.pass_the_cup`` (route over / around the laptop, the cup full or
-empty, clean or with 1 cm noise and 10 % dropped frames) the recording goes through the real pipeline
-(:func:`activitykg.kg.pipeline.build`) and the interactions are read back from its graph with SPARQL. A
-ground-truth ``passing_over`` is a pass with the laptop as the object passed over when the route
-goes over it; around the laptop it is a plain pass (``akg:Passing``, nothing passed over).
+empty, clean, with 1 cm noise and 10 % dropped frames, and with 2 cm noise and 10 % dropped frames) the recording
+goes through the real pipeline (:func:`activitykg.kg.pipeline.build`) and the interactions are read back from its
+graph with SPARQL. A ground-truth ``passing_over`` is a pass with the laptop as the object passed over when the
+route goes over it; around the laptop it is a plain pass (``akg:Passing``, nothing passed over).
 
-The seeds are fixed. Over seeds 0–11, three of the 48 noisy and clean variants fail today, all
-noisy ones (seeds 2 and 9 over the laptop: the pick-up ends 0.7 s late, because with noise the cup's
-receding from the table does not pause between lift and carry; seed 5 around it: the recipient's
-contact breaks, so neither pass nor put-down is found): a known limit of the rules, in docs/evaluation.md.
-Seed 2 is left out of :data:`SEEDS` for that reason, not silently.
+The seeds are fixed. Over seeds 0–11 every clean and 1 cm variant passes; at 2 cm and 10 % dropped, the scene
+sweep (``benchmarks/bench_scene_sweep.py``, seeds 0–49) fails 5 of 100 recordings, of seeds 0–11 two
+(seed 5 around the laptop and seed 9 over it: the cup's lift and the carrying after it do not dip apart, so the
+pick-up ends 0.3–0.8 s late) — a known limit, in docs/evaluation.md. :data:`SEEDS` are the first four, which
+pass in every cell, so that a regression of the noisy cell fails here.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from activitykg.kg.pipeline import Settings, build
 from activitykg.kg.store import GraphStore
 from activitykg.ontology.namespaces import TASKS
 
-SEEDS = (0, 1, 3, 4)
+SEEDS = (0, 1, 2, 3)
 LABELS = ("reach_for", "pick_up", "passing_over", "retreat", "put_down")
 
 
@@ -45,6 +45,12 @@ def check(seed: int, **variant) -> None:
 @pytest.mark.parametrize(("noise", "drop"), [(0.0, 0.0), (0.01, 0.1)], ids=["clean", "noisy"])
 def test_every_interaction_is_found_in_time_with_its_participants(seed, route, noise, drop):
     check(seed, route=route, noise=noise, drop=drop)
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+@pytest.mark.parametrize("route", ["over", "around"])
+def test_every_interaction_is_found_also_with_2_cm_noise_and_10_percent_dropped_frames(seed, route):
+    check(seed, route=route, noise=0.02, drop=0.1)
 
 
 @pytest.mark.parametrize("route", ["over", "around"])
