@@ -55,7 +55,10 @@ def test_demo_tells_the_story_and_flags_the_unsafe_passing_over():
     result = run_cli("demo")
     assert result.returncode == 0, result.stderr
     story = " ".join(result.stdout.split())
-    assert "Person1 reaches for the cup, picks up the cup" in story
+    # The paper's interactions in its order (KIT's approach and lift of the same movements are told too).
+    told = [story.find(words) for words in ("Person1 reaches for the cup", "picks up the cup",
+                                            "passes the cup over the laptop to Person2")]
+    assert -1 not in told and told == sorted(told)
     assert "passes the cup over the laptop to Person2" in story and "Person2 puts the cup down on the table" in story
     assert "unsafe passing-over: Person1 passes the cup over the laptop to Person2" in story
 
