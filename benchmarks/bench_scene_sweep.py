@@ -6,7 +6,7 @@ and around the laptop): 100 recordings, each built through the real pipeline. A 
 when :func:`activitykg.kg.matching.mismatches` finds anything: an interaction of the ground truth
 missing (or found twice), a boundary more than 0.2 s off, wrong participants, or an interaction of
 the scored labels that did not happen. Rows: the failure rate per cell (targets: 0 clean, at most
-5 % at 2 cm and 10 %), and per cell the commonest kinds of mismatch. About ten minutes on two cores.
+5 % at 2 cm and 10 %), and per cell the commonest kinds of mismatch. About ten minutes on two idle cores (over 40 under a load of 5–8).
 """
 
 from __future__ import annotations
