@@ -197,7 +197,7 @@ def _kinematics(h: Histories, config: GroundingConfig, limits: _Thresholds) -> _
 
 
 def _settled(codes: np.ndarray, code: int, rest: int, rate: np.ndarray, times: np.ndarray,
-             config: GroundingConfig) -> np.ndarray:
+             config: GroundingConfig, fit: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
     """Debounced codes whose runs of ``code`` (movements found by a threshold on ``rate``) begin and end where the
     movement does (:func:`activitykg.grounding.signals.settle`), debounced again.
 
@@ -206,7 +206,7 @@ def _settled(codes: np.ndarray, code: int, rest: int, rate: np.ndarray, times: n
     movement show that much before it starts and after it ends.
     """
     short = config.fluents.min_duration
-    settled = settle(codes, code, rest, rate, times, short, config.motion.smoothing / 2, short, shrink=True)
+    settled = settle(codes, code, rest, rate, times, short, config.motion.smoothing / 2, short, shrink=True, fit=fit)
     return debounce(settled, times, short)
 
 
@@ -421,8 +421,11 @@ def _relative_motion(c: _Chunk, a: np.ndarray, b: np.ndarray, gap: np.ndarray) -
                                                                limits.approach_margin))
         # Nearing and receding begin and end where the movement towards or away from the other does.
         a_closing, b_closing = qtc.closing_speeds(pa, va, pb, vb)
-        first, second = (_settled(_settled(x, 0, 1, closing, c.h.times, c.config), 2, 1, -closing, c.h.times, c.config)
-                         for x, closing in ((first, a_closing), (second, b_closing)))
+        # One line fit of each closing speed serves its rises (nearing) and, negated, its falls (receding).
+        fits = [local_fit(c.h.times, closing, c.config.fluents.min_duration) for closing in (a_closing, b_closing)]
+        first, second = (_settled(_settled(x, 0, 1, closing, c.h.times, c.config, fit), 2, 1, -closing, c.h.times,
+                                  c.config, (-fit[0], -fit[1]))
+                         for x, closing, fit in ((first, a_closing, fits[0]), (second, b_closing, fits[1])))
         c.builder.family(family("qtcb"), qtc.combine(first, second), i, j, debounced=True)
         for symbol, value in (("approaching", 0), ("receding", 2)):
             for subject, other, component in ((i, j, first), (j, i, second)):

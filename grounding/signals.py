@@ -118,7 +118,8 @@ def quantise(values: np.ndarray, boundaries: tuple[float, ...], margin: float = 
 
 
 def settle(codes: np.ndarray, code: int, rest: int, values: np.ndarray, times: np.ndarray, window: float,
-           reach: float, keep: float = 0.0, shrink: bool = False) -> np.ndarray:
+           reach: float, keep: float = 0.0, shrink: bool = False,
+           fit: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
     """``(T, P)`` codes whose runs of ``code`` begin and end where the movement does, not where a threshold is crossed.
 
     A threshold on a smoothed rate (a speed, a closing speed) finds a movement safely above the
@@ -136,11 +137,13 @@ def settle(codes: np.ndarray, code: int, rest: int, values: np.ndarray, times: n
     of which it leaves at least ``keep`` seconds (a pause between two movements stays a pause; the
     runs on both sides of one share what it can spare). A run whose tangent meets zero inside it
     keeps that boundary, or with ``shrink`` has it moved in (keeping ``keep`` seconds of the run).
+    ``fit`` is ``local_fit(times, values, window)`` where the caller has it already (one fit serves a
+    rate's rises and, negated, its falls).
     """
     n_frames, n_pairs = codes.shape
     if n_frames < 3:
         return codes
-    fitted, slope = local_fit(times, values, window)
+    fitted, slope = local_fit(times, values, window) if fit is None else fit
     bound = max(1, round(reach / float(np.median(np.diff(times)))))
     flat_codes = codes.T.reshape(-1)
     r_first, r_last, r_code = _runs(flat_codes, n_frames)
