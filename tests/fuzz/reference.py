@@ -225,3 +225,11 @@ def natnet_points(path: Path) -> tuple[list[int], dict[str, np.ndarray]]:
     for name in {name for name, _ in samples}:
         points[name] = np.array([samples.get((name, stamp), (0, [math.nan] * 3))[1] for stamp in order])
     return order, points
+
+
+def result_rows(results: bytes) -> list:
+    """SPARQL JSON results as comparable rows: the boolean of an ASK, or the sorted bindings of a SELECT."""
+    parsed = json.loads(results)
+    if "boolean" in parsed:
+        return [parsed["boolean"]]
+    return sorted(json.dumps(row, sort_keys=True) for row in parsed["results"]["bindings"])

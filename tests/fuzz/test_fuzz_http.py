@@ -9,7 +9,6 @@ answers it directly.
 
 from __future__ import annotations
 
-import json
 import sys
 from urllib.parse import quote, quote_from_bytes
 
@@ -22,6 +21,7 @@ from hypothesis import strategies as st
 from activitykg.kg.named_queries import library
 from activitykg.kg.pipeline import install_ontology
 from activitykg.kg.store import GraphStore
+from tests.fuzz import reference
 from tests.fuzz.mutations import FUZZ, HOSTILE_TOKENS, mutated_bytes, mutated_lines
 from tests.support import example_graphs, free_port
 
@@ -118,13 +118,6 @@ def test_any_request_gets_a_proper_answer(server, client, request):
     assert_answered_properly(response)
 
 
-def _rows(results: bytes) -> list:
-    parsed = json.loads(results)
-    if "boolean" in parsed:
-        return [parsed["boolean"]]
-    return sorted(json.dumps(row, sort_keys=True) for row in parsed["results"]["bindings"])
-
-
 @FUZZ
 @given(query=st.sampled_from(QUERIES), how=st.sampled_from(["get", "form", "direct", "latin-1"]),
        path=st.sampled_from(["/query", "/sparql"]))
@@ -142,4 +135,4 @@ def test_a_well_formed_query_is_answered_as_the_store_answers_it(server, client,
     assert response.status_code == 200, response.text
     with GraphStore(store_path, read_only=True) as direct:
         answer = direct.store.query(query, use_default_graph_as_union=True)
-        assert _rows(response.content) == _rows(answer.serialize(format=ox.QueryResultsFormat.JSON))
+        assert reference.result_rows(response.content) == reference.result_rows(answer.serialize(format=ox.QueryResultsFormat.JSON))

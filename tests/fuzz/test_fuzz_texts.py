@@ -11,7 +11,6 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import io
-import json
 import math
 import tempfile
 import tomllib
@@ -193,13 +192,6 @@ def store(tmp_path_factory) -> str:
 QUERIES = [q.text for q in library().values()]
 
 
-def _rows(results: bytes) -> list:
-    parsed = json.loads(results)
-    if "boolean" in parsed:
-        return [parsed["boolean"]]
-    return sorted(json.dumps(row, sort_keys=True) for row in parsed["results"]["bindings"])
-
-
 @FUZZ
 @given(data=st.data())
 def test_sparql_queries(store, data):
@@ -215,6 +207,6 @@ def test_sparql_queries(store, data):
             if isinstance(answer, ox.QueryTriples):
                 return  # a CONSTRUCT: --format json is refused above, so this is not reached
             direct = answer.serialize(format=ox.QueryResultsFormat.JSON)
-        assert _rows(out.encode()) == _rows(direct)
+        assert reference.result_rows(out.encode()) == reference.result_rows(direct)
         code, _, err = run_cli("query", str(path), "--store", store)  # the table of the same answer
         assert code == 0, err
