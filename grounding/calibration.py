@@ -45,7 +45,7 @@ import numpy as np
 from activitykg.grounding.config import GroundingConfig
 from activitykg.grounding.histories import Histories
 from activitykg.grounding.readers.inference import fixed_boxes
-from activitykg.grounding.signals import local_fit, window_frames
+from activitykg.grounding.signals import frame_period, local_fit, window_frames
 
 #: Converts a median absolute deviation into the standard deviation of normally distributed noise.
 MAD_TO_SIGMA = 1.4826
@@ -89,12 +89,14 @@ def face_noise(h: Histories, smoothing: float, still_speed: float) -> float:
 
     ``still_speed`` is the smoothed speed below which an entity counts as at rest.
     """
-    faces = h.boxes.reshape(h.n_frames, h.n_entities, -1)
-    fitted, _ = local_fit(h.times, faces, smoothing)
-    _, velocity = local_fit(h.times, h.points, smoothing)
-    at_rest = np.linalg.norm(velocity, axis=-1) < still_speed
-    residual = (faces - fitted)[at_rest]
-    residual = residual[np.isfinite(residual)]
+    residuals = []
+    for entities in h.entity_blocks(2 * h.space.dims):  # a block at a time: residuals, not whole-hour temporaries
+        faces = h.boxes[:, entities].reshape(h.n_frames, entities.stop - entities.start, -1)
+        fitted, _ = local_fit(h.times, faces, smoothing)
+        _, velocity = local_fit(h.times, h.points[:, entities], smoothing)
+        residual = (faces - fitted)[np.linalg.norm(velocity, axis=-1) < still_speed]
+        residuals.append(residual[np.isfinite(residual)])
+    residual = np.concatenate(residuals) if residuals else np.empty(0)
     if not len(residual):
         return float("nan")
     return float(MAD_TO_SIGMA * np.median(np.abs(residual - np.median(residual))))
@@ -133,5 +135,4 @@ def slope_noise(times: np.ndarray, smoothing: float) -> float:
     if len(times) < 2:
         return 0.0
     n = 2 * window_frames(times, smoothing) + 1
-    period = float(np.median(np.diff(times)))
-    return math.sqrt(12.0 / (n * (n * n - 1))) / period
+    return math.sqrt(12.0 / (n * (n * n - 1))) / frame_period(times)

@@ -23,6 +23,7 @@ import numpy as np
 
 from activitykg.errors import ActivityKGError, ConfigError, RecordingError
 from activitykg.families import UNKNOWN, Family
+from activitykg.grounding.signals import frame_period
 
 COLUMNS = ("relation", "subject", "object", "start_frame", "end_frame", "start_time", "end_time")
 
@@ -76,11 +77,14 @@ def debounce(codes: np.ndarray, times: np.ndarray, min_duration: float, within: 
     n_frames, n_pairs = codes.shape
     if min_duration <= 0 or n_frames < 2:
         return codes
-    period = float(np.median(np.diff(times)))
-    end_times = np.append(times[1:], times[-1] + period)
     r = Runs.of(codes, within)
     # A tiny slack: six frames at 30 Hz last 0.2 s, whatever the rounding of the timestamps.
-    long_run = end_times[r.last] - times[r.first] >= min_duration - 1e-6
+    shortest = min_duration - 1e-6
+    long_run = times[np.minimum(r.last + 1, n_frames - 1)] - times[r.first] >= shortest
+    # A run that ends with the recording lasts one frame period more; only those that need it are given it.
+    unsure = (r.last == n_frames - 1) & ~long_run
+    if unsure.any():
+        long_run[unsure] = times[-1] + frame_period(times) - times[r.first[unsure]] >= shortest
     index = np.arange(len(r.code))
     latest = np.maximum.accumulate(np.where(long_run, index, -1))
     latest_ok = (latest >= 0) & (r.group[np.maximum(latest, 0)] == r.group)

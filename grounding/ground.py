@@ -57,10 +57,6 @@ Progress = Callable[[int, int], None]
 #: Pair-frames per chunk: bounds the memory of the pair computations (about 0.8 kB each at the peak:
 #: some 100 MB, docs/benchmarks/grounding.md).
 CHUNK_PAIR_FRAMES = 1 << 17
-#: Values per block of entities in the one-place computations (frames × entities × coordinates): a
-#: windowed fit over a whole long recording holds some fifteen temporaries of its input's size, which
-#: for an hour of 20 entities was 0.8 GB at once (docs/benchmarks/grounding.md).
-BLOCK_VALUES = 1 << 20
 
 
 def families_for(config: GroundingConfig, dims: int) -> tuple[str, ...]:
@@ -169,12 +165,6 @@ def ground_histories(h: Histories, config: GroundingConfig, *, progress: Progres
     return builder.table()
 
 
-def _entity_blocks(h: Histories) -> list[slice]:
-    """Consecutive blocks of entities of at most :data:`BLOCK_VALUES` values of ``(T, n, D)`` each."""
-    per = max(1, BLOCK_VALUES // max(h.n_frames * h.space.dims, 1))
-    return [slice(k, min(k + per, h.n_entities)) for k in range(0, h.n_entities, per)]
-
-
 def _some(h: Histories, entities: slice) -> Histories:
     """The histories of a block of entities: every ``(T, N, ...)`` track and per-entity tuple cut (views)."""
     changes: dict[str, object] = {}
@@ -188,16 +178,14 @@ def _some(h: Histories, entities: slice) -> Histories:
 
 
 def _kinematics(h: Histories, config: GroundingConfig, limits: _Thresholds) -> _Kinematics:
-    fits = [local_fit(h.times, h.points[:, entities], config.motion.smoothing) for entities in _entity_blocks(h)]
-    position = np.concatenate([f[0] for f in fits], axis=1)
-    velocity = np.concatenate([f[1] for f in fits], axis=1)
+    position, velocity = local_fit(h.times, h.points, config.motion.smoothing)
     speed = norm(velocity)
     moving = debounce(motion.moving(speed, limits.speed, limits.speed_margin), h.times, config.fluents.min_duration)
     return _Kinematics(position, velocity, moving)
 
 
 def _settled(codes: np.ndarray, code: int, rest: int, rate: np.ndarray, times: np.ndarray,
-             config: GroundingConfig, fit: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
+             config: GroundingConfig) -> np.ndarray:
     """Debounced codes whose runs of ``code`` (movements found by a threshold on ``rate``) begin and end where the
     movement does (:func:`activitykg.grounding.signals.settle`), debounced again.
 
@@ -206,19 +194,14 @@ def _settled(codes: np.ndarray, code: int, rest: int, rate: np.ndarray, times: n
     movement show that much before it starts and after it ends.
     """
     short = config.fluents.min_duration
-    settled = settle(codes, code, rest, rate, times, short, config.motion.smoothing / 2, short, shrink=True, fit=fit)
+    settled = settle(codes, code, rest, rate, times, short, config.motion.smoothing / 2, short, shrink=True)
     return debounce(settled, times, short)
 
 
 def _smoothed_boxes(h: Histories, config: GroundingConfig) -> np.ndarray:
     """``(T, N, 2, D)`` the boxes smoothed by the local line fits that smooth positions (a face fitted below the
     opposite one meets it halfway)."""
-    parts = []
-    for entities in _entity_blocks(h):
-        faces = h.boxes[:, entities]
-        fitted = local_fit(h.times, faces.reshape(h.n_frames, faces.shape[1], -1), config.motion.smoothing)[0]
-        parts.append(fitted.reshape(faces.shape))
-    boxes = np.concatenate(parts, axis=1) if parts else h.boxes
+    boxes = local_fit(h.times, h.boxes, config.motion.smoothing)[0]
     low, high = boxes[..., 0, :], boxes[..., 1, :]
     middle = 0.5 * (low + high)
     crossed = low > high
@@ -230,7 +213,7 @@ def _entity_relations(h: Histories, config: GroundingConfig, limits: _Thresholds
     """The one-place motion relations of every entity, a block of entities at a time (bounded memory)."""
     if not any(wanted(name) for name in _ONE_PLACE):
         return
-    for entities in _entity_blocks(h):
+    for entities in h.entity_blocks(h.space.dims):
         some = _Kinematics(kin.position[:, entities], kin.velocity[:, entities], kin.moving[:, entities])
         _block_relations(_some(h, entities), config, limits, some, builder, wanted,
                          np.arange(entities.start, entities.stop))
@@ -416,16 +399,13 @@ def _relative_motion(c: _Chunk, a: np.ndarray, b: np.ndarray, gap: np.ndarray) -
     if not ("qtcb" in c.families or c.wants(*(n for n in _names("motion") if n not in _ONE_PLACE))):
         return
     pa, va, pb, vb = c.motion()
+    a_closing, b_closing = qtc.closing_speeds(pa, va, pb, vb)
     if "qtcb" in c.families or c.wants("motion:approaching", "motion:receding"):
-        first, second = (c.steady(x) for x in qtc.components(pa, va, pb, vb, limits.approach,
+        first, second = (c.steady(x) for x in qtc.components(a_closing, b_closing, limits.approach,
                                                                limits.approach_margin))
         # Nearing and receding begin and end where the movement towards or away from the other does.
-        a_closing, b_closing = qtc.closing_speeds(pa, va, pb, vb)
-        # One line fit of each closing speed serves its rises (nearing) and, negated, its falls (receding).
-        fits = [local_fit(c.h.times, closing, c.config.fluents.min_duration) for closing in (a_closing, b_closing)]
-        first, second = (_settled(_settled(x, 0, 1, closing, c.h.times, c.config, fit), 2, 1, -closing, c.h.times,
-                                  c.config, (-fit[0], -fit[1]))
-                         for x, closing, fit in ((first, a_closing, fits[0]), (second, b_closing, fits[1])))
+        first, second = (_settled(_settled(x, 0, 1, closing, c.h.times, c.config), 2, 1, -closing, c.h.times,
+                                  c.config) for x, closing in ((first, a_closing), (second, b_closing)))
         c.builder.family(family("qtcb"), qtc.combine(first, second), i, j, debounced=True)
         for symbol, value in (("approaching", 0), ("receding", 2)):
             for subject, other, component in ((i, j, first), (j, i, second)):
@@ -433,7 +413,7 @@ def _relative_motion(c: _Chunk, a: np.ndarray, b: np.ndarray, gap: np.ndarray) -
                 c.builder.relation(f"motion:{symbol}", flags, subject, other, debounced=True)
     ma, mb = c.kin.moving[:, i], c.kin.moving[:, j]
     if c.wants("motion:stable", "motion:coupled"):
-        steady = qtc.stable(pa, va, pb, vb, limits.approach, limits.approach_margin)
+        steady = qtc.stable(a_closing, b_closing, limits.approach, limits.approach_margin)
         c.builder.relation("motion:stable", steady, i, j, converse="motion:stable")
         if c.wanted("motion:coupled"):
             carried = coupling.coupled(c.steady(steady), gap <= limits.adjacent, ma, mb, pa, pb, limits.carry)

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from activitykg.grounding.recording import Kind, Space
+from activitykg.grounding import signals
 
 
 @dataclass(frozen=True, eq=False)
@@ -127,6 +128,12 @@ class Histories:
     def n_entities(self) -> int:
         """``N``."""
         return len(self.ids)
+
+    def entity_blocks(self, values: int) -> list[slice]:
+        """Consecutive blocks of entities, each of at most :data:`~activitykg.grounding.signals.BLOCK_VALUES` values
+        when an entity has ``values`` per frame: what bounds the memory of per-entity work over long recordings."""
+        per = max(1, signals.BLOCK_VALUES // max(self.n_frames * values, 1))
+        return [slice(k, min(k + per, self.n_entities)) for k in range(0, self.n_entities, per)]
 
     def index(self, entity_id: str) -> int:
         """Position of an entity; :class:`KeyError` names the known ids otherwise."""

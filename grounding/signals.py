@@ -12,30 +12,44 @@ import numpy as np
 
 from activitykg.families import UNKNOWN
 
+#: Values (frames × columns) a windowed fit works on at once: it holds some fifteen temporaries of its
+#: input's size, which for a whole hour of 20 entities' box faces was 1.4 GB (docs/benchmarks/grounding.md).
+BLOCK_VALUES = 1 << 20
+
+
+def frame_period(times: np.ndarray) -> float:
+    """The time between frames: the median of the ``(T,)`` timestamps' steps (seconds; frames may be dropped)."""
+    return float(np.median(np.diff(times)))
+
 
 def window_frames(times: np.ndarray, seconds: float) -> int:
     """Half-width in frames of a centred window of about ``seconds`` (at least 1)."""
-    if len(times) < 2:
-        return 1
-    period = float(np.median(np.diff(times)))
+    return _half_width(seconds, frame_period(times)) if len(times) >= 2 else 1
+
+
+def _half_width(seconds: float, period: float) -> int:
     return max(1, round(seconds / (2.0 * period)))
 
 
-def _window_bounds(n_frames: int, half: int) -> tuple[np.ndarray, np.ndarray]:
-    """``(lo, hi)`` ``(T,)``: a window of ``2 * half + 1`` frames around each frame, shifted inwards at the ends.
+def _window_starts(n_frames: int, half: int) -> np.ndarray:
+    """``(T,)`` the first frame of a window of ``2 * half + 1`` frames around each frame, shifted inwards at the ends.
 
     Keeping the window full-size at the first and last frames keeps estimates there as steady as
     anywhere else (a half window would double the noise of a velocity).
     """
-    t = np.arange(n_frames)
-    lo = np.clip(t - half, 0, max(n_frames - 1 - 2 * half, 0))
-    return lo, np.minimum(lo + 2 * half, n_frames - 1)
+    return np.clip(np.arange(n_frames) - half, 0, max(n_frames - 1 - 2 * half, 0))
 
 
-def _window_sum(values: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-    """Sum of ``values`` over frames ``lo[t] .. hi[t]`` (inclusive), along axis 0."""
-    padded = np.concatenate([np.zeros((1, *values.shape[1:])), np.cumsum(values, axis=0)])
-    return padded[hi + 1] - padded[lo]
+def _window_sums(values: np.ndarray, half: int) -> np.ndarray:
+    """``(W, C)`` sums of ``(T, C)`` values over the windows of ``2 * half + 1`` frames starting at frames
+    ``0 .. W - 1`` (``W = T - 2 * half``; one window of all frames when there are fewer)."""
+    n_frames = len(values)
+    windows = max(n_frames - 2 * half, 1)
+    padded = np.empty((n_frames + 1, values.shape[1]))
+    padded[0] = 0.0
+    padded[1:] = np.cumsum(values, axis=0)  # summed in the values' own precision
+    end = min(2 * half, n_frames - 1) + 1
+    return padded[end:end + windows] - padded[:windows]
 
 
 def local_fit(times: np.ndarray, values: np.ndarray, seconds: float) -> tuple[np.ndarray, np.ndarray]:
@@ -43,25 +57,74 @@ def local_fit(times: np.ndarray, values: np.ndarray, seconds: float) -> tuple[np
 
     ``values`` is ``(T, ...)``; both results have its shape. The value is the fitted line at the
     frame (a smoothed position), the slope its rate of change per second (a velocity). Frames that
-    are NaN, and frames whose window has fewer than two observed frames, are NaN.
+    are NaN, and frames whose window has fewer than two observed frames, are NaN. The columns are
+    fitted :data:`BLOCK_VALUES` values at a time (each column's fit is its own, so the result is the
+    same): a fit holds some fifteen temporaries of its input's size.
     """
-    lo, hi = _window_bounds(len(times), window_frames(times, seconds))
-    shape = (len(times),) + (1,) * (values.ndim - 1)
-    seen = np.isfinite(values)
+    half = window_frames(times, seconds)
     # Centre the times so the sums of squares stay well conditioned for long recordings.
-    t = (times - times.mean()).reshape(shape)
-    t = np.broadcast_to(t, values.shape)
+    t = (times - times.mean())[:, None]
+    columns = values.reshape(len(times), int(np.prod(values.shape[1:])))
+    per = max(1, BLOCK_VALUES // max(len(times), 1))
+    if per >= columns.shape[1]:
+        value, slope = _line_fit(t, columns, half)
+    else:
+        value, slope = np.empty(columns.shape), np.empty(columns.shape)
+        for k in range(0, columns.shape[1], per):
+            block = slice(k, k + per)
+            value[:, block], slope[:, block] = _line_fit(t, columns[:, block], half)
+    return value.reshape(values.shape), slope.reshape(values.shape)
+
+
+def _line_fit(t: np.ndarray, values: np.ndarray, half: int) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`local_fit` of ``(T, C)`` values at centred times ``(T, 1)`` over windows of ``2 * half + 1`` frames.
+
+    The sums and the line of each window are computed once, for the ``W`` windows, and only then spread to the
+    frames they serve (the first and last windows serve ``half`` frames more each).
+    """
+    seen = np.isfinite(values)
     x = np.where(seen, values, 0.0)
-    w = seen.astype(np.float64)
     tw = np.where(seen, t, 0.0)
-    n = _window_sum(w, lo, hi)
-    st, sx = _window_sum(tw, lo, hi), _window_sum(x, lo, hi)
-    stt, stx = _window_sum(tw * tw, lo, hi), _window_sum(tw * x, lo, hi)
+    n = _window_sums(seen.astype(np.float64), half)
+    st, sx = _window_sums(tw, half), _window_sums(x, half)
+    stt, stx = _window_sums(tw * tw, half), _window_sums(tw * x, half)
+    start = _window_starts(len(values), half)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        var = stt - st * st / n
+        window_slope = (stx - st * sx / n) / var
+        mean_x, mean_t = sx / n, st / n
+        slope = window_slope[start]
+        value = mean_x[start] + slope * (t - mean_t[start])
+    ok = seen & ((n >= 2) & (var > 1e-12))[start]
+    return np.where(ok, value, np.nan), np.where(ok, slope, np.nan)
+
+
+def local_fit_at(times: np.ndarray, values: np.ndarray, frames: np.ndarray, columns: np.ndarray, half: int
+                 ) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`local_fit` of ``(T, C)`` values at chosen frames only: ``(value, slope)`` at frame ``frames[k]`` of
+    column ``columns[k]`` (two integer arrays of one shape, which the results have).
+
+    Where a few frames of a long signal are wanted (those near a movement's boundaries), fitting only their
+    windows costs a fraction of fitting every frame. ``half`` is the windows' half-width in frames
+    (:func:`window_frames` of the fit's seconds); the window of each frame is :func:`local_fit`'s, its times
+    centred on the frame itself.
+    """
+    n_frames = len(times)
+    first = np.clip(frames - half, 0, max(n_frames - 1 - 2 * half, 0))
+    window = first[..., None] + np.arange(2 * half + 1)
+    inside = window < n_frames  # a recording shorter than one window
+    window = np.minimum(window, n_frames - 1)
+    x = values[window, columns[..., None]].astype(np.float64)
+    seen = inside & np.isfinite(x)
+    t = np.where(seen, times[window] - times[frames][..., None], 0.0)
+    x = np.where(seen, x, 0.0)
+    n, st, sx = seen.sum(axis=-1), t.sum(axis=-1), x.sum(axis=-1)
+    stt, stx = (t * t).sum(axis=-1), (t * x).sum(axis=-1)
     with np.errstate(invalid="ignore", divide="ignore"):
         var = stt - st * st / n
         slope = (stx - st * sx / n) / var
-        value = sx / n + slope * (t - st / n)
-    ok = seen & (n >= 2) & (var > 1e-12)
+        value = sx / n - slope * st / n
+    ok = np.isfinite(values[frames, columns]) & (n >= 2) & (var > 1e-12)
     return np.where(ok, value, np.nan), np.where(ok, slope, np.nan)
 
 
@@ -95,10 +158,11 @@ def hysteresis(values: np.ndarray, low: float, high: float) -> np.ndarray:
         column = np.arange(values.shape[1])
         above[first, column] = values[first, column] >= 0.5 * (low + high)
         decides[first, column] = True
-    last = np.where(decides, np.arange(len(values), dtype=np.int32)[:, None], np.int32(-1))
-    np.maximum.accumulate(last, axis=0, out=last)
-    state = np.take_along_axis(above, np.maximum(last, 0), axis=0)
-    return np.where(unseen, np.int8(UNKNOWN), state).astype(np.int8).reshape(shape)
+    # The latest deciding frame carries its verdict in the lowest bit: ``2 t + above`` at frame t, -1 where none
+    # decides, so a running maximum along the frames is the state (every observed frame has a decision before it).
+    latest = np.where(decides, 2 * np.arange(len(values), dtype=np.int32)[:, None] + above, np.int32(-1))
+    np.maximum.accumulate(latest, axis=0, out=latest)
+    return np.where(unseen, np.int8(UNKNOWN), latest & 1).astype(np.int8).reshape(shape)
 
 
 def quantise(values: np.ndarray, boundaries: tuple[float, ...], margin: float = 0.0) -> np.ndarray:
@@ -118,8 +182,7 @@ def quantise(values: np.ndarray, boundaries: tuple[float, ...], margin: float = 
 
 
 def settle(codes: np.ndarray, code: int, rest: int, values: np.ndarray, times: np.ndarray, window: float,
-           reach: float, keep: float = 0.0, shrink: bool = False,
-           fit: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
+           reach: float, keep: float = 0.0, shrink: bool = False) -> np.ndarray:
     """``(T, P)`` codes whose runs of ``code`` begin and end where the movement does, not where a threshold is crossed.
 
     A threshold on a smoothed rate (a speed, a closing speed) finds a movement safely above the
@@ -137,22 +200,19 @@ def settle(codes: np.ndarray, code: int, rest: int, values: np.ndarray, times: n
     of which it leaves at least ``keep`` seconds (a pause between two movements stays a pause; the
     runs on both sides of one share what it can spare). A run whose tangent meets zero inside it
     keeps that boundary, or with ``shrink`` has it moved in (keeping ``keep`` seconds of the run).
-    ``fit`` is ``local_fit(times, values, window)`` where the caller has it already (one fit serves a
-    rate's rises and, negated, its falls).
+    Only the frames within ``reach`` of a boundary are fitted (:func:`local_fit_at`).
     """
     n_frames, n_pairs = codes.shape
     if n_frames < 3:
         return codes
-    fitted, slope = local_fit(times, values, window) if fit is None else fit
-    bound = max(1, round(reach / float(np.median(np.diff(times)))))
     flat_codes = codes.T.reshape(-1)
     r_first, r_last, r_code = _runs(flat_codes, n_frames)
     on = np.flatnonzero(r_code == code)
     if not len(on):
         return codes
+    period = frame_period(times)
+    bound, half = max(1, round(reach / period)), _half_width(window, period)
     offsets = np.arange(-bound, bound + 1)
-    flat_fit, flat_slope = fitted.T.reshape(-1), slope.T.reshape(-1)
-    flat_times = np.tile(times, n_pairs)
     column_start = (r_first[on] // n_frames) * n_frames
     column_end = column_start + n_frames - 1
     # How far a run may grow each way: through the neighbouring run when it is a ``rest`` run (not past
@@ -163,7 +223,6 @@ def settle(codes: np.ndarray, code: int, rest: int, values: np.ndarray, times: n
     grow_on = (on < len(r_code) - 1) & (r_code[after] == rest) & (r_last[after] <= column_end)
     # What a rest run can spare: all but ``keep`` seconds of it, half to each side when runs of ``code`` border
     # it on both.
-    period = float(np.median(np.diff(times)))
     kept = int(np.ceil(keep / period - 1e-6)) if keep > 0 else 0
     spare = np.maximum(r_last - r_first + 1 - kept, 0)
     shared = np.zeros(len(r_code), dtype=bool)
@@ -177,12 +236,14 @@ def settle(codes: np.ndarray, code: int, rest: int, values: np.ndarray, times: n
         frames = anchor[:, None] + offsets[None, :]
         inside = (frames >= low[:, None]) & (frames <= high[:, None])
         frames = np.clip(frames, 0, len(flat_codes) - 1)
-        steep = np.where(inside, sign * flat_slope[frames], np.nan)
-        steep = np.where(np.isfinite(steep) & np.isfinite(flat_fit[frames]), steep, -np.inf)
-        k = frames[np.arange(len(anchor)), np.argmax(steep, axis=1)]
-        rate, level = sign * flat_slope[k], flat_fit[k]
+        fitted, slope = local_fit_at(times, values, frames % n_frames, frames // n_frames, half)
+        steep = np.where(inside & np.isfinite(fitted), sign * slope, np.nan)
+        steepest = np.argmax(np.where(np.isfinite(steep), steep, -np.inf), axis=1)[:, None]
+        k = np.take_along_axis(frames, steepest, axis=1)[:, 0]
+        rate = sign * np.take_along_axis(slope, steepest, axis=1)[:, 0]
+        level = np.take_along_axis(fitted, steepest, axis=1)[:, 0]
         with np.errstate(invalid="ignore", divide="ignore"):
-            zero = flat_times[k] - sign * level / rate
+            zero = times[k % n_frames] - sign * level / rate
         return np.where((rate > 0) & (level > 0), zero, np.nan)
 
     # The rise is looked for from the farthest the start may move to a window past it; the fall likewise.

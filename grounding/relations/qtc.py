@@ -28,10 +28,10 @@ def closing_speeds(a_position: np.ndarray, a_velocity: np.ndarray, b_position: n
             -np.einsum("...d,...d->...", b_velocity, offset) * inverse)
 
 
-def components(a_position: np.ndarray, a_velocity: np.ndarray, b_position: np.ndarray, b_velocity: np.ndarray,
-               threshold: float, hysteresis: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
-    """``(k, l)``, each ``(T, ...)`` int8: 0 moving towards the other, 1 neither, 2 away; UNKNOWN if NaN."""
-    a_closing, b_closing = closing_speeds(a_position, a_velocity, b_position, b_velocity)
+def components(a_closing: np.ndarray, b_closing: np.ndarray, threshold: float, hysteresis: float = 0.0
+               ) -> tuple[np.ndarray, np.ndarray]:
+    """``(k, l)``, each ``(T, ...)`` int8 from the :func:`closing_speeds`: 0 moving towards the other, 1 neither,
+    2 away; UNKNOWN if NaN."""
     return (quantise(-a_closing, (-threshold, threshold), hysteresis),
             quantise(-b_closing, (-threshold, threshold), hysteresis))
 
@@ -44,12 +44,11 @@ def combine(k: np.ndarray, l: np.ndarray) -> np.ndarray:  # noqa: E741 - QTC's n
 def qtcb(a_position: np.ndarray, a_velocity: np.ndarray, b_position: np.ndarray, b_velocity: np.ndarray,
          threshold: float, hysteresis: float = 0.0) -> np.ndarray:
     """``(T, ...)`` int8 QTC_B codes ``3·k + l`` (k, l: 0 towards, 1 neither, 2 away)."""
-    return combine(*components(a_position, a_velocity, b_position, b_velocity, threshold, hysteresis))
+    return combine(*components(*closing_speeds(a_position, a_velocity, b_position, b_velocity), threshold, hysteresis))
 
 
-def stable(a_position: np.ndarray, a_velocity: np.ndarray, b_position: np.ndarray, b_velocity: np.ndarray,
-           threshold: float, hysteresis: float = 0.0) -> np.ndarray:
-    """``(T, ...)`` int8 1 where the pair's distance changes by less than ``threshold`` per second."""
-    a_closing, b_closing = closing_speeds(a_position, a_velocity, b_position, b_velocity)
+def stable(a_closing: np.ndarray, b_closing: np.ndarray, threshold: float, hysteresis: float = 0.0) -> np.ndarray:
+    """``(T, ...)`` int8 1 where the pair's distance changes by less than ``threshold`` per second (from the
+    :func:`closing_speeds`)."""
     codes = quantise(-(a_closing + b_closing), (-threshold, threshold), hysteresis)
     return np.where(codes < 0, np.int8(UNKNOWN), codes == 1).astype(np.int8)

@@ -25,7 +25,7 @@ def couple(hand: np.ndarray, thing: np.ndarray, carry: float = 0.1) -> np.ndarra
     position, velocity = local_fit(T, points, 0.5)
     moving = motion.moving(np.linalg.norm(velocity, axis=-1), 0.05, 0.02)
     pa, va, pb, vb = (x[:, None] for x in (position[:, 0], velocity[:, 0], position[:, 1], velocity[:, 1]))
-    steady = qtc.stable(pa, va, pb, vb, 0.05, 0.02)
+    steady = qtc.stable(*qtc.closing_speeds(pa, va, pb, vb), 0.05, 0.02)
     boxes = np.stack([points - 0.05, points + 0.05], axis=2)  # 10 cm cubes around the tracked points
     adjacent = box_gap(boxes[:, 0], boxes[:, 1])[:, None] <= 0.05
     return coupling.coupled(steady, adjacent, moving[:, :1], moving[:, 1:], pa, pb, carry)[:, 0]

@@ -100,8 +100,8 @@ def test_qtc_b_of_a_hand_reaching_a_still_cup():
     codes = qtc.qtcb(hand, v_hand, cup, v_cup, 0.05, 0.02)
     assert {QTCB.symbols[c] for c in codes[:, 0]} == {"-0"}
     assert np.array_equal(qtc.qtcb(cup, v_cup, hand, v_hand, 0.05, 0.02), converse(codes, QTCB))
-    assert qtc.stable(hand, v_hand, cup, v_cup, 0.05)[:, 0].sum() == 0
-    assert qtc.stable(cup, v_cup, cup + 1.0, v_cup, 0.05)[:, 0].all()
+    assert qtc.stable(*qtc.closing_speeds(hand, v_hand, cup, v_cup), 0.05)[:, 0].sum() == 0
+    assert qtc.stable(*qtc.closing_speeds(cup, v_cup, cup + 1.0, v_cup), 0.05)[:, 0].all()
 
 
 @settings(max_examples=50)
