@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from activitykg.grounding.recording import Kind, Space
 from activitykg.grounding import signals
+from activitykg.grounding.recording import Kind, Space
 
 
 @dataclass(frozen=True, eq=False)
