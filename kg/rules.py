@@ -5,7 +5,7 @@ Each rule file is one SPARQL 1.1 ``INSERT { … } WHERE { … }`` with a header 
 :func:`activitykg.kg.named_queries.rules` in their stated order, each scoped to the one graph by a ``WITH <graph>``
 clause placed after the rule's prologue (the ``PREFIX`` lines) — so a rule reads and writes only
 that recording, which keeps its joins small (an Allen join across every graph of a large store is
-two orders of magnitude slower than inside one) — and repeats the whole sequence until a round
+two orders of magnitude slower than inside one) — and repeats the sequence until a round
 adds no triple: a fixpoint, so rules may build on what later rules derive.
 
 Rules are idempotent because they mint every IRI from their grounding (the action of an
@@ -13,6 +13,12 @@ interaction is ``<recording>/action/<label>-<hash of the grounding fluents' IRIs
 interval and roles lie below it), never from blank nodes or the clock: a rule that runs again
 inserts triples that are already there. A rule set that keeps adding triples round after round
 is stopped after :data:`MAX_ROUNDS` with an error naming the rules that still add.
+
+A rule that deletes (``DELETE { … } INSERT { … } WHERE { … }``, such as ``merge``, which makes the
+overlapping stirs or pours of one hand one) cannot take part in a fixpoint: the rules it runs after would
+derive again what it deletes. So it closes a *stage*: the rules before it run to their fixpoint, it runs
+once, and the rules after it start from its result. Running the rules again still changes nothing, as long
+as what the deleting rule inserts is made from the same grounding.
 """
 
 from __future__ import annotations
@@ -77,22 +83,38 @@ def scoped(rule: NamedQuery, graph: str) -> str:
 
 def run(store: GraphStore, graph: str, rules: Sequence[NamedQuery] | None = None) -> RulesReport:
     """Run the interaction rules (by default :func:`activitykg.kg.named_queries.rules`) on one graph of
-    ``store`` to a fixpoint."""
+    ``store``: each stage of them to its fixpoint, and each rule that deletes once, between the stages."""
     rules = rule_library() if rules is None else list(rules)
     texts = [(rule, scoped(rule, graph)) for rule in rules]
     start = time.perf_counter()
     rule_seconds = {rule.name: 0.0 for rule in rules}
     before = store.triples(graph)
-    count, rounds = before, 0
-    while True:
+    rounds, stage = 0, []
+    for rule, text in texts:
+        if _deletes(rule):
+            rounds += _fixpoint(store, graph, stage, rule_seconds)
+            _apply(store, rule, text, rule_seconds)
+            stage = []
+        else:
+            stage.append((rule, text))
+    rounds += _fixpoint(store, graph, stage, rule_seconds)
+    return RulesReport(interactions(store, graph), rounds, time.perf_counter() - start,
+                       store.triples(graph) - before, rule_seconds)
+
+
+def _deletes(rule: NamedQuery) -> bool:
+    """Whether the rule deletes (``DELETE … INSERT … WHERE``): such a rule closes a stage of the rules."""
+    return re.match(r"DELETE\b", rule.body, re.IGNORECASE) is not None
+
+
+def _fixpoint(store: GraphStore, graph: str, stage: Sequence[tuple[NamedQuery, str]],
+              rule_seconds: dict[str, float]) -> int:
+    """Run a stage of inserting rules, in order, round after round until a round adds nothing; the rounds."""
+    count, rounds = store.triples(graph), 0
+    while stage:
         rounds += 1
-        for rule, text in texts:
-            tick = time.perf_counter()
-            try:
-                store.update(text)
-            except StoreError as err:
-                raise RuleError(f"{rule.path or rule.name}: {err}") from None
-            rule_seconds[rule.name] += time.perf_counter() - tick
+        for rule, text in stage:
+            _apply(store, rule, text, rule_seconds)
         now = store.triples(graph)
         if now == count:
             break
@@ -101,8 +123,16 @@ def run(store: GraphStore, graph: str, rules: Sequence[NamedQuery] | None = None
             raise RuleError(f"the rules still add triples after {MAX_ROUNDS} rounds on {graph}: a rule mints new "
                             "IRIs each time it runs (use IRIs made from the grounding, never BNODE(), UUID() "
                             "or NOW())")
-    return RulesReport(interactions(store, graph), rounds, time.perf_counter() - start, count - before,
-                       rule_seconds)
+    return rounds
+
+
+def _apply(store: GraphStore, rule: NamedQuery, text: str, rule_seconds: dict[str, float]) -> None:
+    tick = time.perf_counter()
+    try:
+        store.update(text)
+    except StoreError as err:
+        raise RuleError(f"{rule.path or rule.name}: {err}") from None
+    rule_seconds[rule.name] += time.perf_counter() - tick
 
 
 def interactions(store: GraphStore, graph: str) -> dict[str, int]:

@@ -66,8 +66,10 @@ def test_every_rule_file_has_a_header_and_declares_only_the_projects_prefixes():
         for prefix, iri in re.findall(r"PREFIX\s+(\w+):\s*<([^>]+)>", rule.text):
             assert known[prefix] == iri, (rule.path, prefix)
     # Every interaction rule makes a task class of the ontology; evidence rules (below 10: grip) type fluents
-    # for them, completion rules (90+) run after all of them.
-    interaction_rules = [r for r in library if 10 <= r.order < 90]
+    # for them, rules that delete (merge) run after all of them and before the completion rules (90+).
+    deleting = [r for r in library if r.body.upper().startswith("DELETE")]
+    assert [r.name for r in deleting] == ["merge"] and all(80 < r.order < 90 for r in deleting)
+    interaction_rules = [r for r in library if 10 <= r.order < 90 and r not in deleting]
     for rule in interaction_rules:
         assert rule.name in TASKS, rule.name
     for rule in (r for r in library if r.order < 10):
@@ -106,12 +108,12 @@ def test_a_rule_that_mints_new_iris_each_time_is_stopped(scene):
 def test_rules_are_idempotent_and_reach_a_fixpoint(scene):
     store, graph = fresh(scene)
     first = rules.run(store, graph)
-    assert first.added > 0 and 2 <= first.rounds <= 3
+    assert first.added > 0 and 4 <= first.rounds <= 6  # two stages (merge closes the first), each adding then not
     assert first.per_rule["reach_for"] == 2 and first.per_rule["passing_over"] == 1
     assert set(first.rule_seconds) == {r.name for r in rule_library()}
     triples = store.triples(graph)
     again = rules.run(store, graph)
-    assert again.added == 0 and again.rounds == 1 and store.triples(graph) == triples
+    assert again.added == 0 and again.rounds == 2 and store.triples(graph) == triples  # one round per stage
     assert again.per_rule == first.per_rule
 
 

@@ -59,3 +59,21 @@ def test_grips_come_from_contact_only_where_a_box_is_segmented(built):
     stirs = values(store, graph, "?vessel", f"?a <{AKG.hasDestination}>/<{RDFS.label}> ?vessel ; "
                                             f"<{DUL.executesTask}>/a <{AKG.Stirring}>")
     assert stirs and all(vessel.startswith("bowl") for (vessel,) in stirs)
+
+
+@pytest.mark.shared
+def test_one_stir_and_one_pour_however_many_pieces_of_evidence_show_it(built):
+    """Each take stirs the bowl once with the whisk, and pours once or twice (the bottle leaves the bowl for a
+    moment): never two stirs or pours of one hand, tool and container at the same time (the merge rule)."""
+    _, store, graph = built
+    per_kind = {}
+    for task in (AKG.Stirring, AKG.Pouring):
+        overlapping = values(store, graph, "?a ?b", f"""
+            ?a <{DUL.executesTask}>/a <{task}> ; <{SOMA.involvesEffector}> ?h ; <{AKG.hasPatient}> ?p ;
+                <{AKG.occursIn}> [ <{SOMA.hasIntervalBegin}> ?ab ; <{SOMA.hasIntervalEnd}> ?ae ] .
+            ?b <{DUL.executesTask}>/a <{task}> ; <{SOMA.involvesEffector}> ?h ; <{AKG.hasPatient}> ?p ;
+                <{AKG.occursIn}> [ <{SOMA.hasIntervalBegin}> ?bb ; <{SOMA.hasIntervalEnd}> ?be ] .
+            FILTER (STR(?a) < STR(?b) && ?ab < ?be && ?bb < ?ae)""")
+        assert overlapping == [], task
+        per_kind[task] = len(values(store, graph, "?a", f"?a <{DUL.executesTask}>/a <{task}>"))
+    assert per_kind[AKG.Stirring] == 1 and 1 <= per_kind[AKG.Pouring] <= 2
