@@ -89,7 +89,8 @@ def run(store: GraphStore, graph: str, rules: Sequence[NamedQuery] | None = None
     start = time.perf_counter()
     rule_seconds = {rule.name: 0.0 for rule in rules}
     before = store.triples(graph)
-    rounds, stage = 0, []
+    rounds = 0
+    stage: list[tuple[NamedQuery, str]] = []
     for rule, text in texts:
         if _deletes(rule):
             rounds += _fixpoint(store, graph, stage, rule_seconds)
