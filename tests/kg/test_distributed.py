@@ -9,6 +9,7 @@ import os
 import signal
 import subprocess
 import time
+from collections.abc import Iterator
 
 import dask
 import pyoxigraph as ox
@@ -48,11 +49,12 @@ def activitykg(*args: str, timeout: float = 600) -> subprocess.CompletedProcess[
                           check=False)
 
 
-def emptied(url: str) -> RemoteStore:
-    """The endpoint at ``url``, all its graphs dropped."""
-    remote = RemoteStore.from_url(url)
-    remote.drop_graphs(remote.graphs())
-    return remote
+@pytest.fixture
+def remote(oxigraph_url: str) -> Iterator[RemoteStore]:
+    """The test's endpoint, all its graphs dropped; its connections closed after the test."""
+    with RemoteStore.from_url(oxigraph_url) as store:
+        store.drop_graphs(store.graphs())
+        yield store
 
 
 def recording_rows(stdout: str) -> list[str]:
@@ -93,9 +95,8 @@ def reference(kit_takes_dir, tmp_path_factory) -> Contents:
 
 
 @pytest.mark.parametrize("publish_from", ["parent", "workers"])
-def test_a_cluster_builds_the_store_local_workers_build(cli, cluster, oxigraph_url, kit_takes_dir, reference,
+def test_a_cluster_builds_the_store_local_workers_build(cli, cluster, oxigraph_url, remote, kit_takes_dir, reference,
                                                         publish_from):
-    remote = emptied(oxigraph_url)
     code, stdout, stderr = cli("build", str(kit_takes_dir), "--scheduler", cluster.scheduler_address,
                                "--store", oxigraph_url, "--publish-from", publish_from, *FAST)
     assert code in (0, None), stderr
@@ -107,11 +108,10 @@ def test_a_cluster_builds_the_store_local_workers_build(cli, cluster, oxigraph_u
     assert contents(remote) == reference
 
 
-def test_a_worker_killed_mid_task_loses_and_doubles_nothing(cluster, oxigraph_url, kit_takes_dir, reference):
+def test_a_worker_killed_mid_task_loses_and_doubles_nothing(cluster, oxigraph_url, remote, kit_takes_dir, reference):
     """The build runs in its own process, the workers publishing, while the test kills (SIGKILL) the worker the
     first task started on, as soon as it started; the nanny starts a new worker, the scheduler runs the task again,
     and the store holds every take once, as `--workers 2` built it."""
-    remote = emptied(oxigraph_url)
     watcher = Client(cluster.scheduler_address)
     try:
         seen = len(watcher.get_events(EVENTS))
@@ -193,9 +193,8 @@ def test_bad_scheduler_and_publishing_options_are_one_line_each(cli, tmp_path, m
         assert code == 2 and message in stderr and len(stderr.strip().splitlines()) == 1, (options, stderr)
 
 
-def test_publishing_from_local_workers(cli, oxigraph_url, tmp_path):
+def test_publishing_from_local_workers(cli, oxigraph_url, remote, tmp_path):
     """`--publish-from workers` without a cluster: each local worker process writes its recording itself."""
-    remote = emptied(oxigraph_url)
     folder = tmp_path / "recordings"
     for seed in (1, 2):
         native.write(pass_the_cup(seed), folder / f"scene{seed}.json")

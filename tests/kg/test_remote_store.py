@@ -21,10 +21,11 @@ TRIPLES = (b"<https://example.org/s> <https://example.org/p> \"one\" .\n"
 def store(request, oxigraph_url):
     """Each store implementation, empty."""
     if request.param == "embedded":
-        return GraphStore(None)
-    remote = RemoteStore.from_url(oxigraph_url)
-    remote.drop_graphs(remote.graphs())
-    return remote
+        yield GraphStore(None)
+        return
+    with RemoteStore.from_url(oxigraph_url) as remote:
+        remote.drop_graphs(remote.graphs())
+        yield remote
 
 
 def test_replace_read_and_drop_graphs(store):
@@ -73,11 +74,10 @@ def test_bad_queries_and_updates_are_store_errors(store):
 
 
 def test_remote_refuses_custom_functions_and_reports_unreachable_endpoints(oxigraph_url):
-    remote = RemoteStore.from_url(oxigraph_url)
-    with pytest.raises(StoreError, match="custom SPARQL functions"):
+    with RemoteStore.from_url(oxigraph_url) as remote, pytest.raises(StoreError, match="custom SPARQL functions"):
         remote.query("SELECT * WHERE { ?s ?p ?o }", functions={ox.NamedNode("https://example.org/f"): len})
-    down = RemoteStore.from_url(f"http://127.0.0.1:{free_port()}/")
-    with pytest.raises(StoreError, match="cannot reach the SPARQL endpoint"):
+    with RemoteStore.from_url(f"http://127.0.0.1:{free_port()}/") as down, \
+            pytest.raises(StoreError, match="cannot reach the SPARQL endpoint"):
         down.graphs()
 
 
@@ -94,9 +94,9 @@ def test_endpoint_layouts():
 
 
 def test_export_reads_a_remote_store_through_the_cli(cli, oxigraph_url, tmp_path):
-    remote = RemoteStore.from_url(oxigraph_url)
-    remote.drop_graphs(remote.graphs())
-    remote.replace_graphs(example_graphs())
+    with RemoteStore.from_url(oxigraph_url) as remote:
+        remote.drop_graphs(remote.graphs())
+        remote.replace_graphs(example_graphs())
     out = tmp_path / "cup.owl"
     code, stdout, stderr = cli("export", "--store", oxigraph_url, "--graph", "pass-the-cup-full-over",
                                "--format", "neem", "--out", str(out))
@@ -118,11 +118,10 @@ def test_ground_publishes_into_a_remote_store(cli, oxigraph_url, tmp_path):
     path = native.write(scene, tmp_path / "scene.json")
     code, _, stderr = cli("build", str(path), "--store", oxigraph_url, "--classifier", "none")
     assert code in (0, None), stderr
-    remote = RemoteStore.from_url(oxigraph_url)
     graph = str(RecordingIRIs(scene.id).graph)
-    assert {graph, str(ONTOLOGY)} <= set(remote.graphs())
-    assert list(remote.query(f"SELECT ?a WHERE {{ ?a a <{DUL.Action}> }}", graphs=[graph]))
     code, _, stderr = cli("build", str(path), "--store", str(tmp_path / "local"), "--classifier", "none")
     assert code in (0, None), stderr
-    with GraphStore(tmp_path / "local", read_only=True) as local:
+    with RemoteStore.from_url(oxigraph_url) as remote, GraphStore(tmp_path / "local", read_only=True) as local:
+        assert {graph, str(ONTOLOGY)} <= set(remote.graphs())
+        assert list(remote.query(f"SELECT ?a WHERE {{ ?a a <{DUL.Action}> }}", graphs=[graph]))
         assert remote.triples(graph) == local.triples(graph) > 0
